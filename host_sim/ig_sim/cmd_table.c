@@ -1,0 +1,12 @@
+/* ig-sim table: placeholder until models/collision provides it (replace this file). */
+#include "host_sim/ig_sim/ig_sim_cmds.h"
+
+#include <stdio.h>
+
+int ig_sim_cmd_table(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    fprintf(stderr, "ig-sim table: not built yet\n");
+    return 2;
+}
