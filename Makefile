@@ -85,10 +85,10 @@ build/$(1)/objd/%.o: %.c
 	$(2) $(3) -DIG_REAL_DOUBLE=1 -MMD -MP -c $$< -o $$@
 build/$(1)/lib/libig.a: $$(call lib_objs,$(1))
 	@mkdir -p $$(@D)
-	rm -f $$@ && ar rcs $$@ $$^
+	@t=$$@.tmp.$$$$$$$$; rm -f $$$$t && ar rcs $$$$t $$^ && mv -f $$$$t $$@
 build/$(1)/lib/libig_tables.a: $$(call table_objs,$(1))
 	@mkdir -p $$(@D)
-	rm -f $$@ && ar rcs $$@ $$^
+	@t=$$@.tmp.$$$$$$$$; rm -f $$$$t && ar rcs $$$$t $$^ && mv -f $$$$t $$@
 endef
 $(eval $(call VARIANT_RULES,host,$(CC),$(HOST_CFLAGS)))
 $(eval $(call VARIANT_RULES,asan,$(CC),$(ASAN_CFLAGS)))
@@ -127,7 +127,7 @@ build/fuzz/bin/fuzz_%: tests/fuzz/fuzz_%.c $(LIBS_fuzz)
 FS_ALL := $(FS_SRCS) $(TABLE_SRCS)
 GATE_OBJS := $(FS_ALL:%.c=build/fs64/obj/%.o) $(FS_REAL_SRCS:%.c=build/fs64/objf/%.o) $(FS_REAL_SRCS:%.c=build/fs64/objd/%.o) \
              $(FS_ALL:%.c=build/fs32/obj/%.o) $(FS_REAL_SRCS:%.c=build/fs32/objf/%.o) $(FS_REAL_SRCS:%.c=build/fs32/objd/%.o) \
-             $(FS_ALL:%.c=build/arm/obj/%.o)  $(FS_REAL_SRCS:%.c=build/arm/objf/%.o)
+             $(FS_ALL:%.c=build/arm/obj/%.o)  $(FS_REAL_SRCS:%.c=build/arm/objf/%.o) $(FS_REAL_SRCS:%.c=build/arm/objd/%.o)
 $(eval $(call VARIANT_RULES,fs64,$(CC),$(FS_FLAGS) -m64))
 $(eval $(call VARIANT_RULES,fs32,$(CC),$(FS_FLAGS) -m32 -msse2 -mfpmath=sse))
 $(eval $(call VARIANT_RULES,arm,$(ARM_CC),$(ARM_FLAGS)))

@@ -41,11 +41,91 @@ bool IG_SFX(ig_isfinite)(ig_real x)
     return (x == x) && (d == IG_R(0.0));
 }
 
+#if defined(IG_REAL_DOUBLE)
+/* ig_sqrt_soft_d: correctly rounded double sqrt in integer arithmetic, for
+ * targets without a double-precision FPU (the Cortex-M4F has FPv4-SP only, so
+ * __builtin_sqrt would become a call to libm's sqrt). Round to nearest, as
+ * IEEE 754 requires of sqrt, so the target gives the same bits as the host's
+ * SQRTSD (tests/unit/test_core_math.c compares them; tests/target/vec_core.c
+ * compares host and target). Method: integer square root of the significand
+ * scaled by 2^52, two radicand bits per step (53 fixed steps), then one
+ * rounding step: with N = root^2 + rem, sqrt(N) >= root + 1/2 exactly when
+ * rem > root (a tie is impossible for an integer N). */
+double ig_sqrt_soft_d(double x)
+{
+    union {
+        double d;
+        uint64_t u;
+    } v;
+    v.d = x;
+    uint64_t u = v.u;
+    uint32_t biased = (uint32_t)((u >> 52) & 0x7FFu);
+    uint64_t m = u & 0x000FFFFFFFFFFFFFull;
+    if ((biased == 0x7FFu) || (x == 0.0)) {
+        return x; /* NaN, +inf, -inf handled below, +-0 */
+    }
+    if ((u >> 63) != 0u) {
+        v.u = 0x7FF8000000000000ull; /* sqrt of a negative number: NaN */
+        return v.d;
+    }
+    int32_t e;
+    if (biased == 0u) {
+        /* subnormal: normalise so bit 52 is set */
+        e = -1022;
+        for (uint32_t i = 0u; (i < 52u) && ((m & (1ull << 52)) == 0u); i++) {
+            m <<= 1;
+            e--;
+        }
+    } else {
+        e = (int32_t)biased - 1023;
+        m |= 1ull << 52;
+    }
+    /* x = m * 2^(e - 52); make e even so the root's exponent is e / 2 */
+    if ((e & 1) != 0) {
+        m <<= 1;
+        e--;
+    }
+    /* root = floor(sqrt(m * 2^52)), 53 bits; m fits in 54 bits */
+    uint64_t rem = 0u;
+    uint64_t root = 0u;
+    for (uint32_t i = 0u; i < 53u; i++) {
+        uint64_t pair = 0u;
+        if (i < 27u) {
+            pair = (m >> (52u - (2u * i))) & 3u;
+        }
+        rem = (rem << 2) | pair;
+        uint64_t trial = (root << 2) | 1u;
+        root <<= 1;
+        if (rem >= trial) {
+            rem -= trial;
+            root |= 1u;
+        }
+    }
+    if (rem > root) {
+        root++;
+    }
+    int32_t re = e / 2;
+    if (root == (1ull << 53)) {
+        root >>= 1;
+        re++;
+    }
+    v.u = ((uint64_t)(uint32_t)(re + 1023) << 52) | (root & 0x000FFFFFFFFFFFFFull);
+    return v.d;
+}
+#endif
+
+/* Single-precision FPU only (Cortex-M4F): no double sqrt instruction. */
+#if defined(__arm__) && (!defined(__ARM_FP) || ((__ARM_FP & 8) == 0))
+#define IG_NO_DOUBLE_SQRT_INSN 1
+#endif
+
 ig_real IG_SFX(ig_sqrt)(ig_real x)
 {
     ig_real r = IG_R(0.0);
     if (x > IG_R(0.0)) {
-#if defined(IG_REAL_DOUBLE)
+#if defined(IG_REAL_DOUBLE) && defined(IG_NO_DOUBLE_SQRT_INSN)
+        r = ig_sqrt_soft_d(x);
+#elif defined(IG_REAL_DOUBLE)
         r = __builtin_sqrt(x);
 #else
         r = __builtin_sqrtf(x);

@@ -21,4 +21,9 @@
 #undef IG_TMPL_REAL
 #undef IG_TMPL_SFX
 
+/* Correctly rounded double sqrt without an FPU instruction (integer
+ * arithmetic, fixed 53 steps); what ig_sqrt_d uses on targets without a
+ * double-precision FPU. Returns x for +-0, +inf and NaN, NaN for negatives. */
+double ig_sqrt_soft_d(double x);
+
 #endif

@@ -4,6 +4,7 @@
 #include "tests/harness/ig_test.h"
 
 #include <math.h>
+#include <stdint.h>
 
 static void test_sin_cos_double_matches_libm(void)
 {
@@ -44,6 +45,36 @@ static void test_sqrt_and_edge_cases(void)
     IG_CHECK_EQ_DBL(ig_fabs_d(-3.0), 3.0);
 }
 
+/* The software sqrt must give the same bits as the hardware instruction
+ * (IEEE 754 round to nearest) over normal, subnormal and edge inputs. */
+static void test_soft_sqrt_is_correctly_rounded(void)
+{
+    ig_test_rng rng;
+    ig_test_rng_seed(&rng, 42u);
+    int mismatches = 0;
+    for (int i = 0; i < 200000; i++) {
+        union {
+            double d;
+            uint64_t u;
+        } x;
+        x.u = ig_test_rng_u64(&rng) & 0x7FEFFFFFFFFFFFFFull; /* positive, finite */
+        if (x.d == 0.0) {
+            continue;
+        }
+        double a = ig_sqrt_soft_d(x.d);
+        double b = sqrt(x.d);
+        if (a != b) {
+            mismatches++;
+        }
+    }
+    IG_CHECK_EQ_INT(mismatches, 0);
+    IG_CHECK_EQ_DBL(ig_sqrt_soft_d(4.0), 2.0);
+    IG_CHECK_EQ_DBL(ig_sqrt_soft_d(4.9406564584124654e-324), sqrt(4.9406564584124654e-324));
+    IG_CHECK_EQ_DBL(ig_sqrt_soft_d(1.7976931348623157e308), sqrt(1.7976931348623157e308));
+    IG_CHECK(isnan(ig_sqrt_soft_d(-1.0)));
+    IG_CHECK_EQ_DBL(ig_sqrt_soft_d(0.0), 0.0);
+}
+
 static void test_assert_records_first_failure(void)
 {
     ig_assert_reset();
@@ -66,6 +97,7 @@ int main(int argc, char **argv)
     IG_RUN(test_sin_cos_double_matches_libm);
     IG_RUN(test_sin_cos_float_matches_libm);
     IG_RUN(test_sqrt_and_edge_cases);
+    IG_RUN(test_soft_sqrt_is_correctly_rounded);
     IG_RUN(test_assert_records_first_failure);
     return ig_test_finish();
 }

@@ -1,0 +1,216 @@
+/* ig_app: the freestanding glue that runs one monitor cycle over the HAL.
+ *
+ * One call of ig_app_cycle() is one fixed-rate cycle (the caller waits for
+ * the tick first, see the loop below):
+ *   1. receive every pending frame (at most cfg.max_rx_frames_per_cycle, so
+ *      a babbling node cannot stretch the cycle), error frames included;
+ *   2. decode each with the protocol codecs of the configured profile
+ *      (native + E2E, or CiA 402 PDOs); a frame with an unknown id is
+ *      ignored, a known id with a wrong length, a bad CRC, a wrong
+ *      sequence or an out-of-range field is counted and never applied;
+ *   3. keep the latest accepted value of every input with its age in
+ *      cycles (0 = arrived this cycle); build ig_monitor_inputs;
+ *   4. ig_monitor_step(); a bus-off, a stopped interface or a forced stop
+ *      request (ig_app_request_safe_stop) drives the monitor into its safe
+ *      stop;
+ *   5. encode and send the clamped command, the status frame, the
+ *      heartbeat, a config ack when a configuration request was handled,
+ *      and the diagnostics every cfg.diag_every_n_cycles cycles;
+ *   6. drive the stop output from the monitor's request (once asserted it
+ *      stays asserted until the monitor releases it);
+ *   7. kick the watchdog, only if every step above completed (the monitor
+ *      step ran, no assertion failed, and the command frames were queued,
+ *      or the bus is off and the stop output covers it).
+ * No I/O except through the HAL; no heap; fixed cost per cycle.
+ *
+ * The loop of a target:
+ *     ig_app_init(&app, &cfg, &hal);      // refuses a bad config or bus load
+ *     ig_hal_tick_start(&hal, cfg.cycle_us);
+ *     for (;;) { ig_hal_tick t; ig_hal_tick_wait(&hal, &t);
+ *                ig_app_note_tick(&app, &t); ig_app_cycle(&app); }
+ * The in-process simulator calls ig_app_cycle() directly between
+ * ig_sim_bus_advance_to() calls.
+ *
+ * Freestanding. */
+#ifndef IG_APP_H
+#define IG_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "firmware/monitor/ig_monitor.h"
+#include "firmware/protocol/ig_cia402.h"
+#include "firmware/protocol/ig_native.h"
+#include "hal/ig_hal.h"
+#include "models/core/ig_status.h"
+#include "models/rbd/ig_robot.h"
+
+typedef enum { IG_APP_PROFILE_NATIVE = 0, IG_APP_PROFILE_CIA402 = 1 } ig_app_profile;
+
+/* Bus the configuration must fit on (checked by ig_app_init against the
+ * 70 % load guideline with ig_busload). */
+typedef struct {
+    uint32_t nominal_bps; /* 500000 or 1000000 */
+    uint32_t data_bps;    /* FD data phase; 0 = classic CAN only */
+    bool fd;              /* use FD (packed) frames where the profile has them */
+} ig_app_bus;
+
+/* What ig_app_cycle counts; totals since init, wrap at 2^32. */
+typedef struct {
+    uint32_t cycles;
+    uint32_t rx_frames;        /* data frames taken from the HAL */
+    uint32_t rx_error_frames;  /* error frames taken from the HAL */
+    uint32_t rx_unknown_id;    /* ignored */
+    uint32_t rx_bad_length;    /* known id, wrong length: counted, not applied */
+    uint32_t rx_bad_crc;       /* E2E CRC mismatch */
+    uint32_t rx_bad_sequence;  /* E2E repeated / wrong sequence */
+    uint32_t rx_out_of_range;  /* decoded but a field outside its range */
+    uint32_t rx_budget_hits;   /* cycles that stopped at max_rx_frames_per_cycle */
+    uint32_t rx_overflows;     /* from the HAL: frames lost before we saw them */
+    uint32_t tx_frames;
+    uint32_t tx_full;          /* sends refused with IG_E_FULL (frame dropped) */
+    uint32_t tx_errors;        /* other send failures */
+    uint32_t overruns;         /* from ig_app_note_tick */
+    uint32_t bus_off_events;
+    uint32_t watchdog_kicks;
+    uint32_t stop_output_mismatch; /* read-back differed from the request */
+} ig_app_counters;
+
+/* Everything one app instance is configured with. Fill with
+ * ig_app_config_default, then adjust (the Linux target's config file does).
+ * Profiles:
+ *  NATIVE  joint states, velocity requests, config requests and fault
+ *          resets in native E2E-protected frames (firmware/protocol/ig_native.h);
+ *          clamped velocities, status, diagnostics, heartbeat and config
+ *          acks sent as native frames; FD (packed) frames when bus.fd.
+ *  CIA402  joint states from the drives' TPDOs (0x6064/0x606C), checked
+ *          velocity-against-position; clamped commands as target-velocity
+ *          RPDOs (0x60FF); the motion controller's requests, config
+ *          requests, fault resets, status and heartbeat stay native (the
+ *          controller side is ours; standard drives are not). SYNC is the
+ *          master's (the controller's), the monitor only consumes TPDOs. */
+typedef struct {
+    ig_app_profile profile;
+    uint32_t cycle_us;                 /* fixed step, 250..100000 us */
+    ig_app_bus bus;
+    uint16_t max_rx_frames_per_cycle;  /* 1..256 */
+    uint16_t diag_every_n_cycles;      /* 0 = never */
+    uint16_t heartbeat_every_n_cycles; /* 0 = never */
+    uint8_t e2e_max_delta_counter;     /* 1..14, see ig_e2e.h */
+    uint32_t safe_stop_timeout_cycles; /* forced stop: stop output after this at the latest */
+    uint32_t watchdog_timeout_ms;      /* > cycle; 0 = do not start the watchdog */
+    ig_monitor_config monitor;         /* monitor.robot gives the joint count */
+    ig_cia402_config cia402;           /* CIA402 only; n_joints must match the robot */
+    ig_cia402_xcheck_limits cia402_xcheck;
+} ig_app_config;
+
+/* Why ig_app_init refused (for a one-line message naming the cause). */
+typedef enum {
+    IG_APP_INIT_OK = 0,
+    IG_APP_INIT_ARG,            /* NULL pointer */
+    IG_APP_INIT_PARAM,          /* an app field out of range (cycle, budget, E2E delta, ...) */
+    IG_APP_INIT_CYCLE_MISMATCH, /* monitor.cycle_s differs from cycle_us */
+    IG_APP_INIT_CIA402,         /* CiA 402 configuration refused */
+    IG_APP_INIT_BUS_LOAD,       /* above the 70 % guideline (bus_load_ppm says how much) */
+    IG_APP_INIT_MONITOR,        /* ig_monitor_init refused: monitor.fault names the field */
+    IG_APP_INIT_FD_UNAVAILABLE, /* bus.fd set but the interface is classic-only */
+    IG_APP_INIT_HAL             /* filters or watchdog could not be set up */
+} ig_app_init_error;
+
+typedef struct {
+    const ig_app_config *cfg;
+    const ig_hal *hal;
+    ig_app_init_error init_error; /* why ig_app_init refused, or OK */
+    uint32_t bus_load_ppm;        /* worst-case cyclic load computed by ig_app_init */
+    uint8_t n_joints;
+    uint8_t n_points;
+    ig_monitor_state monitor;
+    ig_monitor_inputs in;
+    ig_monitor_outputs out;
+    ig_native_rx native_rx;
+    ig_native_tx native_tx;
+    ig_cia402_xcheck_state xcheck[IG_MAX_JOINTS];
+    ig_app_counters counters;
+    ig_hal_bus_state bus_state;
+    uint32_t hal_rx_overflows_seen;
+    bool forced_stop;                  /* ig_app_request_safe_stop was called */
+    uint32_t forced_stop_cycles;
+    bool bus_off_latched;              /* bus-off seen: stop output until a reset */
+    bool stop_mismatch_latched;        /* stop output read-back differed */
+    bool stop_asserted;                /* what the app drives the output to */
+    bool watchdog_running;
+    bool config_request_seen;          /* a config request was decoded this cycle */
+    bool config_request_fd;
+    ig_native_config_request config_request;
+    ig_native_payload applied_payload; /* payload in force (echoed by the ack) */
+    ig_native_config_result last_config_result;
+    uint8_t cmd_cycle_tag;
+    uint32_t cycle;
+    uint32_t uptime_ms;     /* heartbeat uptime, saturating */
+    uint32_t uptime_rem_us; /* below 1 ms */
+} ig_app;
+
+
+/* Fill cfg for robot with the given profile and cycle rate: the monitor's
+ * default configuration (ig_monitor_config_default), the protocol's default
+ * ids (native ids, or the CiA 402 predefined connection set with node ids
+ * 1..n_joints), the monitor's start-up, stop-ramp and stop-timeout cycle
+ * counts rescaled from its 1 kHz reference to the same durations at rate_hz
+ * (rounded up), a 1 Mbit/s classic bus (FD off), diagnostics every 10
+ * cycles, heartbeat at 10 Hz, at most 64 frames per cycle, E2E max delta 3,
+ * watchdog 100 ms, and a safe-stop backstop of the monitor's stale + input
+ * fault + stop timeout cycles plus 0.1 s.
+ * IG_E_ARG for a NULL robot or a rate outside 10..4000 Hz. */
+ig_status ig_app_config_default(ig_app_config *cfg, const ig_robot_desc *robot, ig_app_profile profile,
+                                uint32_t rate_hz);
+
+/* Check cfg (profile, ids unique and in range, rates, counts), check the bus
+ * load of the resulting frame set against the 70 % guideline
+ * (IG_E_CONFIG if it cannot fit), init the monitor (its fault code is
+ * returned through ig_app_monitor_init_error), install the CAN filters to
+ * exactly the ids the app receives, start the watchdog (IG_E_UNSUPPORTED
+ * from the backend is accepted and recorded). The stop output is asserted
+ * until the first cycle has run with valid inputs. app keeps pointers to cfg
+ * and hal: both must outlive it. On error app is unusable. */
+ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal);
+
+/* Record what tick_wait reported (overruns are counted and passed to the
+ * monitor as a timing fault input). Optional for lockstep callers. */
+void ig_app_note_tick(ig_app *app, const ig_hal_tick *tick);
+
+/* Run one cycle (see the top of this file). Never fails: every problem
+ * ends in a counter and, if safety-relevant, in the monitor's safe stop.
+ * Does nothing on an app whose ig_app_init did not return IG_OK. */
+void ig_app_cycle(ig_app *app);
+
+/* Force a safe stop from the next cycle on (SIGINT, SIGTERM, a host
+ * request). Irreversible for this app instance. How: the motion
+ * controller's requests are no longer applied and the command input is
+ * presented to the monitor as stale (zero, age saturated), so the monitor
+ * ramps its output to zero and enters its own safe stop (CMD_STALE,
+ * category 1) by its configured rules; the app asserts the stop output at
+ * standstill or after safe_stop_timeout_cycles at the latest.
+ * The same withdrawal of the command happens on bus-off (plus the stop
+ * output at once, category 0: the drives can no longer be commanded) and
+ * when the stop output's read-back differs from the request; both latch
+ * until a fault reset on an active bus. */
+void ig_app_request_safe_stop(ig_app *app);
+
+/* True once a forced safe stop has ended: the stop output is asserted and
+ * the monitor reports standstill, or is in START_UP or FAULT (output
+ * asserted, zero command), or safe_stop_timeout_cycles passed since the
+ * request. The target may exit then. */
+bool ig_app_safe_stop_complete(const ig_app *app);
+
+/* True once every measured joint velocity is below the monitor's
+ * standstill threshold with fresh data (used to end a forced safe stop). */
+bool ig_app_at_standstill(const ig_app *app);
+
+/* Read access for targets, tests and the simulator. */
+const ig_monitor_outputs *ig_app_outputs(const ig_app *app);
+const ig_monitor_inputs *ig_app_inputs(const ig_app *app);
+const ig_app_counters *ig_app_get_counters(const ig_app *app);
+/* Whether the app currently asserts the stop output. */
+bool ig_app_stop_asserted(const ig_app *app);
+
+#endif

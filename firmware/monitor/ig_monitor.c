@@ -1,0 +1,607 @@
+/* ig_monitor: init and the fixed-cost step (validation, clamp, supervision,
+ * state machine). The per-point physics is in ig_monitor_limit.c.
+ * Freestanding, float. */
+#include "firmware/monitor/ig_monitor.h"
+#include "firmware/monitor/ig_monitor_internal.h"
+
+#include "models/core/ig_assert.h"
+#include "models/core/ig_math.h"
+
+#include <stddef.h>
+
+static void log_transition(ig_monitor_state *s, ig_monitor_state_id to, uint8_t *n_this_step)
+{
+    if (s->state != to) {
+        ig_monitor_transition *t = &s->log[s->transition_count % IG_MONITOR_LOG_LEN];
+        t->from = s->state;
+        t->to = to;
+        t->cycle = s->cycle;
+        t->fault = s->fault;
+        s->transition_count++;
+        s->state = to;
+        if (*n_this_step < 255u) {
+            (*n_this_step)++;
+        }
+    }
+}
+
+static void refuse(ig_monitor_state *s, ig_monitor_fault f)
+{
+    ig_monitor_zero_bytes(s, sizeof *s);
+    s->initialised = false;
+    s->state = IG_MONITOR_FAULT;
+    s->fault = f;
+    s->stop_output = true;
+    s->stop_category = IG_MONITOR_STOP_CAT0;
+}
+
+ig_status ig_monitor_init(ig_monitor_state *s, const ig_monitor_config *cfg)
+{
+    ig_status st = IG_OK;
+    if (s == NULL) {
+        st = IG_E_ARG;
+    } else if (cfg == NULL) {
+        refuse(s, IG_MONITOR_FAULT_CFG_NULL);
+        st = IG_E_ARG;
+    } else {
+        ig_monitor_fault f = ig_monitor_config_check(cfg);
+        if (f != IG_MONITOR_FAULT_NONE) {
+            refuse(s, f);
+            st = IG_E_CONFIG;
+        } else {
+            ig_monitor_zero_bytes(s, sizeof *s);
+            s->cfg = *cfg;
+            if (ig_rbd_model_init_f(&s->model, cfg->robot) != IG_OK) {
+                refuse(s, IG_MONITOR_FAULT_CFG_ROBOT);
+                st = IG_E_CONFIG;
+            } else {
+                const ig_robot_desc *d = cfg->robot;
+                for (uint32_t j = 0u; j < (uint32_t)d->n_joints; j++) {
+                    const ig_joint_desc *jd = &d->joints[j];
+                    s->model_lo[j] = (float)jd->pos_min;
+                    s->model_hi[j] = (float)jd->pos_max;
+                    s->pos_lo[j] = s->model_lo[j] - cfg->pos_margin_rad;
+                    s->pos_hi[j] = s->model_hi[j] + cfg->pos_margin_rad;
+                    s->vel_hi[j] = (float)jd->vel_max * (1.0f + cfg->vel_margin_rel);
+                    /* a description limit must fit float and the model's own clip must stay inside */
+                    if (!ig_isfinite_f(s->pos_lo[j]) || !ig_isfinite_f(s->pos_hi[j]) || !ig_isfinite_f(s->vel_hi[j])) {
+                        st = IG_E_CONFIG;
+                    }
+                }
+                for (uint32_t p = 0u; p < (uint32_t)d->n_points; p++) {
+                    s->point_radius_m[p] = (float)d->points[p].radius_m;
+                }
+                if (st != IG_OK) {
+                    refuse(s, IG_MONITOR_FAULT_CFG_ROBOT);
+                } else {
+                    ig_monitor_precompute_grid(s);
+                    s->initialised = true;
+                    s->state = IG_MONITOR_START_UP;
+                    s->fault = IG_MONITOR_FAULT_NONE;
+                    s->stop_output = true;
+                    s->stop_category = IG_MONITOR_STOP_NONE;
+                    s->payload_status = IG_MONITOR_PAYLOAD_NONE;
+                }
+            }
+        }
+    }
+    return st;
+}
+
+void ig_monitor_inputs_clear(ig_monitor_inputs *in)
+{
+    if (in != NULL) {
+        ig_monitor_zero_bytes(in, sizeof *in);
+        for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+            in->meas_age_cycles[j] = IG_MONITOR_AGE_NEVER;
+            in->cmd_age_cycles[j] = IG_MONITOR_AGE_NEVER;
+        }
+    }
+}
+
+/* Result of validating one cycle's inputs. */
+typedef struct {
+    bool meas_ok[IG_MAX_JOINTS];
+    bool all_meas_ok;
+    bool all_meas_lost;   /* every joint stale */
+    bool cmd_ok;
+    ig_monitor_fault first_kind; /* first fault kind seen this cycle */
+    float q[IG_MAX_JOINTS];       /* used this cycle */
+    float dq[IG_MAX_JOINTS];
+    float dq_cmd[IG_MAX_JOINTS];  /* validated command (zeros where rejected) */
+} validated_inputs;
+
+static void note_kind(validated_inputs *v, ig_monitor_fault k)
+{
+    if (v->first_kind == IG_MONITOR_FAULT_NONE) {
+        v->first_kind = k;
+    }
+}
+
+static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated_inputs *v)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    const uint32_t nj = (uint32_t)cfg->robot->n_joints;
+    v->all_meas_ok = true;
+    v->all_meas_lost = true;
+    v->cmd_ok = true;
+    v->first_kind = IG_MONITOR_FAULT_NONE;
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        v->meas_ok[j] = false;
+        v->q[j] = 0.0f;
+        v->dq[j] = 0.0f;
+        v->dq_cmd[j] = 0.0f;
+    }
+    for (uint32_t j = 0u; j < nj; j++) {
+        float q = in->q_rad[j];
+        float dq = in->dq_rad_s[j];
+        uint16_t age = in->meas_age_cycles[j];
+        bool ok = true;
+        if (age > cfg->stale_cycles) {
+            ok = false;
+            s->counters.meas_stale++;
+            note_kind(v, IG_MONITOR_FAULT_MEAS_STALE);
+        } else {
+            v->all_meas_lost = false;
+            if (!ig_isfinite_f(q) || !ig_isfinite_f(dq)) {
+                ok = false;
+                s->counters.meas_nonfinite++;
+                note_kind(v, IG_MONITOR_FAULT_MEAS_NONFINITE);
+            } else if ((q < s->pos_lo[j]) || (q > s->pos_hi[j])) {
+                ok = false;
+                s->counters.meas_pos_range++;
+                note_kind(v, IG_MONITOR_FAULT_MEAS_POS_RANGE);
+            } else if (ig_fabs_f(dq) > s->vel_hi[j]) {
+                ok = false;
+                s->counters.meas_vel_range++;
+                note_kind(v, IG_MONITOR_FAULT_MEAS_VEL_RANGE);
+            } else if (age == 0u) {
+                /* a new sample: its change of position must match the
+                 * trapezoid of the two velocities over the interval */
+                uint32_t n = s->cycle - s->last_arrival[j];
+                s->inconsistent_hold[j] = false;
+                if (s->have_last[j] && (n >= 1u) && (n <= (uint32_t)cfg->stale_cycles + 1u)) {
+                    float dt = (float)n * cfg->cycle_s;
+                    float pred = 0.5f * (dq + s->dq_last[j]) * dt;
+                    float err = ig_fabs_f((q - s->q_last[j]) - pred);
+                    if (err > (cfg->consistency_tol_rad * (float)n)) {
+                        s->inconsistent_hold[j] = true;
+                    }
+                }
+                if (s->inconsistent_hold[j]) {
+                    ok = false;
+                    s->counters.meas_inconsistent++;
+                    note_kind(v, IG_MONITOR_FAULT_MEAS_INCONSISTENT);
+                } else {
+                    s->q_last[j] = q;
+                    s->dq_last[j] = dq;
+                    s->have_last[j] = true;
+                    s->last_arrival[j] = s->cycle;
+                }
+            } else if (s->inconsistent_hold[j]) {
+                /* the held sample is the one that failed */
+                ok = false;
+                s->counters.meas_inconsistent++;
+                note_kind(v, IG_MONITOR_FAULT_MEAS_INCONSISTENT);
+            } else if (!s->have_last[j]) {
+                /* first sample seen already aged: take it as the reference */
+                s->q_last[j] = q;
+                s->dq_last[j] = dq;
+                s->have_last[j] = true;
+                s->last_arrival[j] = s->cycle - (uint32_t)age;
+            } else {
+                ok = true; /* a held, accepted sample */
+            }
+        }
+        v->meas_ok[j] = ok;
+        if (!ok) {
+            v->all_meas_ok = false;
+        }
+        /* rejected values are replaced by the last accepted ones */
+        if (ok && (age == 0u)) {
+            v->q[j] = q;
+            v->dq[j] = dq;
+        } else {
+            v->q[j] = s->q_last[j];
+            v->dq[j] = s->dq_last[j];
+        }
+        if (!s->have_last[j]) {
+            /* never a valid sample: put the model at mid range */
+            v->q[j] = 0.5f * (s->model_lo[j] + s->model_hi[j]);
+            v->dq[j] = 0.0f;
+        }
+        /* the model refuses q outside the description's limits: clip the
+         * accepted margin (<= pos_margin_rad) back in */
+        v->q[j] = ig_fmin_f(ig_fmax_f(v->q[j], s->model_lo[j]), s->model_hi[j]);
+
+        float c = in->dq_cmd_rad_s[j];
+        if (in->cmd_age_cycles[j] > cfg->stale_cycles) {
+            v->cmd_ok = false;
+            s->counters.cmd_stale++;
+            note_kind(v, IG_MONITOR_FAULT_CMD_STALE);
+        } else if (!ig_isfinite_f(c)) {
+            v->cmd_ok = false;
+            s->counters.cmd_nonfinite++;
+            note_kind(v, IG_MONITOR_FAULT_CMD_INVALID);
+        } else if (ig_fabs_f(c) > s->vel_hi[j]) {
+            v->cmd_ok = false;
+            s->counters.cmd_vel_range++;
+            note_kind(v, IG_MONITOR_FAULT_CMD_INVALID);
+        } else {
+            v->dq_cmd[j] = c;
+        }
+    }
+}
+
+static bool joints_at_standstill(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS])
+{
+    bool still = true;
+    for (uint32_t j = 0u; j < (uint32_t)s->cfg.robot->n_joints; j++) {
+        if (ig_fabs_f(dq[j]) > s->cfg.standstill_rad_s) {
+            still = false;
+        }
+    }
+    return still;
+}
+
+static bool payload_plausible(const ig_monitor_config *cfg, const ig_monitor_payload *p)
+{
+    bool ok = ig_isfinite_f(p->mass_kg) && (p->mass_kg >= 0.0f) && (p->mass_kg <= cfg->payload_mass_max_kg);
+    for (uint32_t i = 0u; i < 3u; i++) {
+        if (!ig_isfinite_f(p->com_m[i]) || (ig_fabs_f(p->com_m[i]) > cfg->payload_com_max_m)) {
+            ok = false;
+        }
+    }
+    for (uint32_t i = 0u; i < 6u; i++) {
+        if (!ig_isfinite_f(p->inertia_kgm2[i]) || (ig_fabs_f(p->inertia_kgm2[i]) > cfg->payload_inertia_max_kgm2)) {
+            ok = false;
+        }
+    }
+    if (ok) {
+        float ixx = p->inertia_kgm2[0];
+        float iyy = p->inertia_kgm2[1];
+        float izz = p->inertia_kgm2[2];
+        /* principal moments non-negative and the triangle inequality */
+        if ((ixx < 0.0f) || (iyy < 0.0f) || (izz < 0.0f) || ((ixx + iyy) < izz) || ((ixx + izz) < iyy) ||
+            ((iyy + izz) < ixx)) {
+            ok = false;
+        }
+    }
+    return ok;
+}
+
+static void handle_payload(ig_monitor_state *s, const ig_monitor_inputs *in, const validated_inputs *v, bool standstill)
+{
+    if (in->payload_request) {
+        bool can = standstill && v->all_meas_ok && ((s->state == IG_MONITOR_START_UP) || (s->state == IG_MONITOR_RUN));
+        if (!can) {
+            s->payload_status = IG_MONITOR_PAYLOAD_REFUSED_MOVING;
+            s->counters.payload_refused++;
+        } else if (!payload_plausible(&s->cfg, &in->payload)) {
+            s->payload_status = IG_MONITOR_PAYLOAD_REFUSED_RANGE;
+            s->counters.payload_refused++;
+        } else {
+            ig_inertial pl;
+            pl.mass_kg = (double)in->payload.mass_kg;
+            for (uint32_t i = 0u; i < 3u; i++) {
+                pl.com_m[i] = (double)in->payload.com_m[i];
+            }
+            for (uint32_t i = 0u; i < 6u; i++) {
+                pl.inertia_kgm2[i] = (double)in->payload.inertia_kgm2[i];
+            }
+            ig_status st = ig_rbd_set_payload_f(&s->model, (in->payload.mass_kg > 0.0f) ? &pl : NULL);
+            if (st == IG_OK) {
+                s->payload_status = IG_MONITOR_PAYLOAD_APPLIED;
+                s->payload_mass_kg = in->payload.mass_kg;
+            } else {
+                s->payload_status = IG_MONITOR_PAYLOAD_REFUSED_RANGE;
+                s->counters.payload_refused++;
+            }
+        }
+    }
+}
+
+static void enter_fault_cat0(ig_monitor_state *s, ig_monitor_fault f, uint8_t *n)
+{
+    s->fault = f;
+    s->stop_category = IG_MONITOR_STOP_CAT0;
+    s->stop_output = true;
+    s->stop_by_timeout = false;
+    log_transition(s, IG_MONITOR_FAULT, n);
+}
+
+static void enter_safe_stop(ig_monitor_state *s, ig_monitor_fault f, uint8_t *n)
+{
+    s->fault = f;
+    s->stop_category = IG_MONITOR_STOP_CAT1;
+    s->stop_output = false;
+    s->stop_by_timeout = false;
+    s->stop_cycles = 0u;
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        s->stop_dir[j] = s->dq_out_last[j];
+    }
+    log_transition(s, IG_MONITOR_SAFE_STOP, n);
+}
+
+static void fill_not_initialised(const ig_monitor_state *s, ig_monitor_outputs *out)
+{
+    out->state = IG_MONITOR_FAULT;
+    out->fault = (s != NULL) ? s->fault : IG_MONITOR_FAULT_NOT_INITIALISED;
+    if (out->fault == IG_MONITOR_FAULT_NONE) {
+        out->fault = IG_MONITOR_FAULT_NOT_INITIALISED;
+    }
+    out->stop_output = true;
+    out->stop_category = IG_MONITOR_STOP_CAT0;
+    out->limiting_point = -1;
+    out->limiting_region = -1;
+    for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
+        out->point[p].limiting_region = -1;
+    }
+}
+
+void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monitor_outputs *out)
+{
+    if (out == NULL) {
+        return;
+    }
+    ig_monitor_zero_bytes(out, sizeof *out);
+    if ((s == NULL) || !s->initialised) {
+        fill_not_initialised(s, out);
+        return;
+    }
+    ig_monitor_inputs lost;
+    const ig_monitor_inputs *inp = in;
+    if (inp == NULL) {
+        ig_monitor_inputs_clear(&lost);
+        inp = &lost;
+    }
+    const ig_monitor_config *cfg = &s->cfg;
+    const uint32_t nj = (uint32_t)cfg->robot->n_joints;
+    uint8_t n_tr = 0u;
+    s->cycle++;
+    const bool was_stopping = (s->state == IG_MONITOR_SAFE_STOP);
+
+    /* 1. validate */
+    validated_inputs v;
+    validate(s, inp, &v);
+    bool inputs_valid = v.all_meas_ok && v.cmd_ok;
+    bool standstill_meas = v.all_meas_ok && joints_at_standstill(s, v.dq);
+    bool standstill_cmd = v.cmd_ok && joints_at_standstill(s, v.dq_cmd);
+
+    /* payload before the model update, so it acts from this cycle on */
+    handle_payload(s, inp, &v, standstill_meas && standstill_cmd);
+
+    /* 2. model */
+    ig_status model_st = ig_rbd_update_f(&s->model, v.q, &s->rbd);
+
+    /* the command this cycle is based on */
+    float cmd[IG_MAX_JOINTS];
+    float ramp = 1.0f;
+    if (s->state == IG_MONITOR_SAFE_STOP) {
+        uint32_t k_cycles = s->stop_cycles + 1u;
+        float k = (float)k_cycles;
+        ramp = ig_fmax_f(1.0f - (k / (float)cfg->stop_ramp_cycles), 0.0f);
+    } else if (!v.cmd_ok) {
+        /* a rejected command: keep decelerating along the last output at
+         * the category-1 rate until it is valid again or the fault persists */
+        ramp = ig_fmax_f(1.0f - (1.0f / (float)cfg->stop_ramp_cycles), 0.0f);
+    } else {
+        ramp = 1.0f;
+    }
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        float base = 0.0f;
+        if (j < nj) {
+            if (s->state == IG_MONITOR_SAFE_STOP) {
+                base = s->stop_dir[j];
+            } else if (!v.cmd_ok) {
+                base = s->dq_out_last[j];
+            } else {
+                base = v.dq_cmd[j];
+            }
+        }
+        cmd[j] = ramp * base;
+    }
+
+    /* 3-4. every point, every region, every cycle */
+    ig_monitor_point_eval ev[IG_MAX_POINTS];
+    ig_monitor_zero_bytes(ev, sizeof ev);
+    float alpha = 1.0f;
+    int8_t lim_point = -1;
+    for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
+        ig_monitor_point_eval *e = &ev[p];
+        if (model_st == IG_OK) {
+            ig_monitor_eval_point(s, (uint8_t)p, v.dq, cmd, e);
+        } else {
+            /* no valid model state to query (the queries would assert): the
+             * heaviest mass and no allowed speed; the step ends in FAULT */
+            ig_monitor_zero_bytes(e, sizeof *e);
+            e->mass_kg = (float)IG_RBD_MASS_CAP_KG;
+            e->limiting_region = -1;
+            e->alpha = 0.0f;
+        }
+        if (((cfg->point_mask >> p) & 1u) != 0u) {
+            if (e->alpha < alpha) {
+                alpha = e->alpha;
+                lim_point = (int8_t)p;
+            }
+        }
+    }
+
+    /* 5. supervise */
+    bool overspeed = false;
+    for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
+        const ig_monitor_point_eval *e = &ev[p];
+        float target = ig_fmax_f(e->v_allowed_m_s - e->allowance_m_s, 0.0f);
+        if ((((cfg->point_mask >> p) & 1u) != 0u) && (e->speed_meas_m_s > (target + cfg->overspeed_tol_m_s))) {
+            overspeed = true;
+        }
+    }
+    if (inputs_valid) {
+        s->input_fault_run = 0u;
+        s->input_fault_kind = IG_MONITOR_FAULT_NONE;
+        s->valid_run++;
+    } else {
+        if (s->input_fault_run == 0u) {
+            s->input_fault_kind = v.first_kind;
+        }
+        s->input_fault_run++;
+        s->valid_run = 0u;
+    }
+    if (overspeed && v.all_meas_ok) {
+        s->overspeed_run++;
+        s->counters.overspeed_cycles++;
+    } else {
+        s->overspeed_run = 0u;
+    }
+
+    bool running = (s->state == IG_MONITOR_RUN) || (s->state == IG_MONITOR_SAFE_STOP);
+    /* category 0: cannot be trusted to decelerate */
+    if (model_st != IG_OK) {
+        if (s->state != IG_MONITOR_FAULT) {
+            enter_fault_cat0(s, IG_MONITOR_FAULT_MODEL, &n_tr);
+        }
+    } else if (running && v.all_meas_lost) {
+        enter_fault_cat0(s, IG_MONITOR_FAULT_DATA_LOSS, &n_tr);
+    } else if (s->state == IG_MONITOR_RUN) {
+        /* category 1 */
+        if (s->input_fault_run > (uint32_t)cfg->input_fault_cycles) {
+            enter_safe_stop(s, s->input_fault_kind, &n_tr);
+        } else if (s->overspeed_run > (uint32_t)cfg->overspeed_cycles) {
+            enter_safe_stop(s, IG_MONITOR_FAULT_OVERSPEED, &n_tr);
+        } else {
+            /* keep running */
+        }
+    } else if (s->state == IG_MONITOR_START_UP) {
+        if (s->valid_run >= (uint32_t)cfg->startup_cycles) {
+            s->fault = IG_MONITOR_FAULT_NONE;
+            s->stop_category = IG_MONITOR_STOP_NONE;
+            s->stop_output = false;
+            s->stop_by_timeout = false;
+            log_transition(s, IG_MONITOR_RUN, &n_tr);
+        }
+    } else if (s->state == IG_MONITOR_FAULT) {
+        if (inp->fault_reset_request) {
+            /* every runtime fault is resettable; configuration faults never
+             * get here (the state is not initialised) */
+            if (inputs_valid && standstill_meas && standstill_cmd) {
+                ig_assert_reset();
+                s->fault = IG_MONITOR_FAULT_NONE;
+                s->stop_category = IG_MONITOR_STOP_NONE;
+                s->stop_by_timeout = false;
+                s->stop_output = true;
+                s->valid_run = 0u;
+                s->overspeed_run = 0u;
+                s->input_fault_run = 0u;
+                log_transition(s, IG_MONITOR_START_UP, &n_tr);
+            } else {
+                s->counters.reset_refused++;
+            }
+        }
+    } else {
+        /* SAFE_STOP: handled below */
+    }
+
+    /* the applied command */
+    float applied_alpha = 0.0f;
+    if ((s->state == IG_MONITOR_RUN) || (s->state == IG_MONITOR_SAFE_STOP)) {
+        applied_alpha = alpha;
+    }
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        out->dq_out_rad_s[j] = applied_alpha * cmd[j];
+    }
+
+    if ((s->state == IG_MONITOR_SAFE_STOP) && was_stopping) {
+        s->stop_cycles++;
+        bool out_zero = joints_at_standstill(s, out->dq_out_rad_s);
+        if (standstill_meas && out_zero) {
+            s->stop_output = true;
+            log_transition(s, IG_MONITOR_FAULT, &n_tr);
+        } else if (s->stop_cycles >= (uint32_t)cfg->stop_timeout_cycles) {
+            s->stop_output = true;
+            s->stop_by_timeout = true;
+            log_transition(s, IG_MONITOR_FAULT, &n_tr);
+        } else {
+            /* ramping */
+        }
+    }
+
+    /* an assertion anywhere in this step: category 0 now */
+    if (ig_assert_failed() && (s->fault != IG_MONITOR_FAULT_INTERNAL)) {
+        /* the latched code names the internal error even if another fault
+         * came first (that one stays in the transition log) */
+        enter_fault_cat0(s, IG_MONITOR_FAULT_INTERNAL, &n_tr);
+    }
+    if ((s->state == IG_MONITOR_FAULT) || (s->state == IG_MONITOR_START_UP)) {
+        applied_alpha = 0.0f;
+        for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+            out->dq_out_rad_s[j] = 0.0f;
+        }
+        s->stop_output = true;
+    }
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        s->dq_out_last[j] = out->dq_out_rad_s[j];
+    }
+
+    /* 6. outputs */
+    out->alpha = applied_alpha;
+    out->limiting_point = -1;
+    out->limiting_region = -1;
+    if ((alpha < 1.0f) && (lim_point >= 0)) {
+        out->limiting_point = lim_point;
+        out->limiting_region = ev[(uint32_t)lim_point].limiting_region;
+    }
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        out->predicted_force_N[r] = 0.0f;
+    }
+    for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
+        out->point[p].limiting_region = -1;
+    }
+    for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
+        const ig_monitor_point_eval *e = &ev[p];
+        ig_monitor_point_out *po = &out->point[p];
+        po->monitored = ((cfg->point_mask >> p) & 1u) != 0u;
+        po->pos_m[0] = s->rbd.point_pos_m[p][0];
+        po->pos_m[1] = s->rbd.point_pos_m[p][1];
+        po->pos_m[2] = s->rbd.point_pos_m[p][2];
+        po->speed_meas_m_s = e->speed_meas_m_s;
+        po->speed_cmd_m_s = e->speed_cmd_m_s;
+        po->speed_clamped_m_s = applied_alpha * e->speed_cmd_m_s;
+        po->allowance_m_s = e->allowance_m_s;
+        po->impact_speed_m_s = ig_fmax_f(po->speed_clamped_m_s, e->speed_meas_m_s) + e->allowance_m_s;
+        po->reflected_mass_kg = e->mass_kg;
+        po->v_allowed_m_s = e->v_allowed_m_s;
+        po->alpha = e->alpha;
+        po->limiting_region = e->limiting_region;
+        po->region_active_mask = e->region_active_mask;
+        for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+            float lim = 0.0f;
+            float f = 0.0f;
+            if (cfg->region_guarded[r]) {
+                f = ig_monitor_predicted_force_case(cfg, (ig_region)r, (ig_contact_case)e->binding_contact[r],
+                                                    e->mass_kg, po->impact_speed_m_s, &lim);
+            }
+            po->predicted_force_N[r] = f;
+            po->force_limit_N[r] = lim;
+            po->allowed_speed_m_s[r] = e->v_region_m_s[r];
+            if (po->monitored && (((e->region_active_mask >> r) & 1u) != 0u) && (f > out->predicted_force_N[r])) {
+                out->predicted_force_N[r] = f;
+            }
+        }
+    }
+    out->state = s->state;
+    out->fault = s->fault;
+    out->stop_output = s->stop_output;
+    out->stop_category = s->stop_category;
+    out->stop_by_timeout = s->stop_by_timeout;
+    out->standstill = standstill_meas;
+    out->inputs_valid = inputs_valid;
+    out->payload_status = s->payload_status;
+    out->payload_mass_kg = s->payload_mass_kg;
+    out->cycle = s->cycle;
+    out->n_transitions_this_step = n_tr;
+    out->transition_count = s->transition_count;
+    for (uint32_t i = 0u; i < IG_MONITOR_LOG_LEN; i++) {
+        out->log[i] = s->log[i];
+    }
+    out->counters = s->counters;
+}

@@ -1,0 +1,79 @@
+/* Internal helpers shared by the monitor's sources (not a public API).
+ * Freestanding. */
+#ifndef IG_MONITOR_INTERNAL_H
+#define IG_MONITOR_INTERNAL_H
+
+#include "firmware/monitor/ig_monitor.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Relative margin on point speeds computed in float: J*dq in float departs
+ * from the double value by a few ulp times the number of terms (<= 7
+ * products of terms <= ~10 in magnitude); 1e-4 covers that with a wide
+ * margin and is tested against the double computation
+ * (tests/property/test_monitor_safety.c). Errs low: alpha is reduced. */
+#define IG_MONITOR_SPEED_MARGIN_REL 1.0e-4f
+
+/* Relative inflation of the reflected mass this module computes itself
+ * (the heaviest direction between two directions), so float rounding never
+ * makes it lighter than the double value. */
+#define IG_MONITOR_MASS_MARGIN_REL 1.0e-3f
+
+/* Allowed speed reported for a point no guarded region applies to. */
+#define IG_MONITOR_V_UNLIMITED_M_S 100.0f
+
+void ig_monitor_zero_bytes(void *p, size_t n);
+
+/* Per-point evaluation (ig_monitor_limit.c). */
+typedef struct {
+    float v_meas_m_s[3];
+    float v_cmd_m_s[3];
+    float speed_meas_m_s;
+    float speed_cmd_m_s;
+    float mass_kg;        /* mass used */
+    float allowance_m_s;
+    float v_allowed_m_s;  /* min over active regions and guarded contacts */
+    float v_region_m_s[IG_REGION_COUNT];
+    uint8_t binding_contact[IG_REGION_COUNT]; /* contact case giving v_region */
+    int8_t limiting_region;
+    uint8_t region_active_mask;
+    float alpha;
+} ig_monitor_point_eval;
+
+/* Evaluates point p of the current rbd state (s->rbd must be updated) for
+ * the measured velocity dq_meas and the command dq_cmd. */
+void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_meas[IG_MAX_JOINTS],
+                           const float dq_cmd[IG_MAX_JOINTS], ig_monitor_point_eval *e);
+
+/* Allowed impact speed for mass m and region r over the guarded contact
+ * cases, by the configured basis (errs low). */
+float ig_monitor_allowed_speed(const ig_monitor_config *cfg, ig_region r, float mass_kg);
+
+/* Fills s->grid_* from s->cfg (init time; needs a validated map). */
+void ig_monitor_precompute_grid(ig_monitor_state *s);
+
+/* The allowed speed of region r for mass m from the precomputed grid
+ * (paper model) and/or the ISO closed form, by the configured basis;
+ * min over the guarded contact cases. Fixed cost. Errs low. */
+float ig_monitor_allowed_speed_fast(const ig_monitor_state *s, ig_region r, float mass_kg, uint8_t *binding_contact);
+
+/* Predicted force (binding basis, see ig_monitor.h) of region r at mass m
+ * and speed v over the guarded contact cases; *limit_N receives the limit
+ * it compares with. Errs high. */
+float ig_monitor_predicted_force(const ig_monitor_config *cfg, ig_region r, float mass_kg, float speed_m_s,
+                                 float *limit_N);
+
+/* The same for one contact case only (the outputs' binding case). */
+float ig_monitor_predicted_force_case(const ig_monitor_config *cfg, ig_region r, ig_contact_case c, float mass_kg,
+                                      float speed_m_s, float *limit_N);
+
+/* The heaviest reflected mass over the directions of the plane arc between
+ * unit vectors u1 and u2 (the shorter arc: the directions a linear
+ * transition from one velocity to the other passes through), given
+ * Lambda_v^-1 as ig_rbd_state stores it (xx yy zz xy xz yz, 1/kg).
+ * Inflated by IG_MONITOR_MASS_MARGIN_REL, floored/capped at
+ * IG_RBD_MASS_CAP_KG. Exposed for the tests. */
+float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const float u2[3]);
+
+#endif

@@ -1,0 +1,555 @@
+/* ig_config_file: parser of the Linux target's key = value file (host code).
+ * Everything is parsed into a copy and copied back only when the whole
+ * file was accepted, so an error never half-applies a file. */
+#include "firmware/targets/linux/ig_config_file.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "models/core/ig_body.h"
+
+typedef enum { T_FLOAT, T_DOUBLE, T_U16, T_U32, T_U8, T_INT, T_BOOL, T_BASIS, T_ZONE, T_STOP, T_PATH } val_type;
+
+typedef struct {
+    val_type type;
+    void *ptr;
+    double min;
+    double max;
+} key_desc;
+
+static const char *const region_names[IG_REGION_COUNT] = {"frontal", "nasal", "larynx", "chest"};
+static const char *const contact_names[IG_CONTACT_COUNT] = {"free", "clamped"};
+
+static int name_index(const char *name, const char *const *names, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (strcmp(name, names[i]) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+void ig_target_settings_defaults(ig_target_settings *s)
+{
+    if (s == NULL) {
+        return;
+    }
+    s->stop_kind = IG_LINUX_STOP_NONE;
+    s->stop_path[0] = '\0';
+    s->stop_can_id = 0u;
+    s->watchdog_path[0] = '\0';
+    s->sched_fifo_priority = 0;
+    s->lock_memory = false;
+    s->rcvbuf_bytes = 0;
+    s->file_name[0] = '\0';
+    s->n_keys_set = 0u;
+}
+
+static key_desc kd(val_type t, void *p, double lo, double hi)
+{
+    key_desc d;
+    d.type = t;
+    d.ptr = p;
+    d.min = lo;
+    d.max = hi;
+    return d;
+}
+
+/* Finds key; false if unknown. */
+static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
+{
+    ig_monitor_config *m = &s->app.monitor;
+    ig_app_config *a = &s->app;
+    static const struct {
+        const char *name;
+        val_type type;
+        size_t off;
+        double lo, hi;
+    } scalars[] = {
+#define MON(f) offsetof(ig_target_settings, app.monitor.f)
+#define APP(f) offsetof(ig_target_settings, app.f)
+        {"point_mask", T_U8, MON(point_mask), 1, 15},
+        {"latency_s", T_FLOAT, MON(latency_s), 0, 1},
+        {"cart_accel_max_m_s2", T_FLOAT, MON(cart_accel_max_m_s2), 0, 1000},
+        {"basis", T_BASIS, MON(basis), 0, 0},
+        {"chest_deflection_limit_mm", T_FLOAT, MON(chest_deflection_limit_mm), 0, 200},
+        {"model_uncertainty_factor", T_FLOAT, MON(model_uncertainty_factor), 1, 10},
+        {"zone_margin_m", T_FLOAT, MON(zone_margin_m), 0, 10},
+        {"pos_margin_rad", T_FLOAT, MON(pos_margin_rad), 0, 1},
+        {"vel_margin_rel", T_FLOAT, MON(vel_margin_rel), 0, 1},
+        {"consistency_tol_rad", T_FLOAT, MON(consistency_tol_rad), 0, 1},
+        {"direction_eps_m_s", T_FLOAT, MON(direction_eps_m_s), 0, 1},
+        {"overspeed_tol_m_s", T_FLOAT, MON(overspeed_tol_m_s), 0, 10},
+        {"standstill_rad_s", T_FLOAT, MON(standstill_rad_s), 0, 1},
+        {"stale_cycles", T_U16, MON(stale_cycles), 0, 65534},
+        {"input_fault_cycles", T_U16, MON(input_fault_cycles), 0, 65534},
+        {"overspeed_cycles", T_U16, MON(overspeed_cycles), 0, 65534},
+        {"stop_ramp_cycles", T_U16, MON(stop_ramp_cycles), 0, 65534},
+        {"stop_timeout_cycles", T_U16, MON(stop_timeout_cycles), 0, 65534},
+        {"startup_cycles", T_U16, MON(startup_cycles), 0, 65534},
+        {"payload_mass_max_kg", T_FLOAT, MON(payload_mass_max_kg), 0, 1000},
+        {"payload_com_max_m", T_FLOAT, MON(payload_com_max_m), 0, 10},
+        {"payload_inertia_max_kgm2", T_FLOAT, MON(payload_inertia_max_kgm2), 0, 100},
+        {"bus.bitrate", T_U32, APP(bus.nominal_bps), 10000, 1000000},
+        {"bus.data_bitrate", T_U32, APP(bus.data_bps), 0, 8000000},
+        {"bus.fd", T_BOOL, APP(bus.fd), 0, 0},
+        {"max_rx_frames_per_cycle", T_U16, APP(max_rx_frames_per_cycle), 1, 256},
+        {"diag_every_n_cycles", T_U16, APP(diag_every_n_cycles), 0, 65535},
+        {"heartbeat_every_n_cycles", T_U16, APP(heartbeat_every_n_cycles), 0, 65535},
+        {"e2e_max_delta_counter", T_U8, APP(e2e_max_delta_counter), 1, 14},
+        {"safe_stop_timeout_cycles", T_U32, APP(safe_stop_timeout_cycles), 1, 1000000},
+        {"watchdog_timeout_ms", T_U32, APP(watchdog_timeout_ms), 0, 60000},
+        {"cia402.sync_id", T_U16, APP(cia402.sync_id), 1, 0x7FF},
+        {"cia402.xcheck.tol_abs_rad_s", T_FLOAT, APP(cia402_xcheck.tol_abs_rad_s), 0, 100},
+        {"cia402.xcheck.tol_rel", T_FLOAT, APP(cia402_xcheck.tol_rel), 0, 10},
+        {"cia402.xcheck.dt_min_us", T_U32, APP(cia402_xcheck.dt_min_us), 1, 10000000},
+        {"cia402.xcheck.dt_max_us", T_U32, APP(cia402_xcheck.dt_max_us), 1, 10000000},
+        {"stop_output", T_STOP, offsetof(ig_target_settings, stop_kind), 0, 0},
+        {"watchdog_device", T_PATH, offsetof(ig_target_settings, watchdog_path), 0, 0},
+        {"sched_fifo_priority", T_INT, offsetof(ig_target_settings, sched_fifo_priority), 0, 99},
+        {"lock_memory", T_BOOL, offsetof(ig_target_settings, lock_memory), 0, 0},
+        {"rcvbuf_bytes", T_INT, offsetof(ig_target_settings, rcvbuf_bytes), 0, 64 * 1024 * 1024},
+#undef MON
+#undef APP
+    };
+    for (size_t i = 0; i < sizeof scalars / sizeof scalars[0]; i++) {
+        if (strcmp(key, scalars[i].name) == 0) {
+            *d = kd(scalars[i].type, (char *)s + scalars[i].off, scalars[i].lo, scalars[i].hi);
+            return true;
+        }
+    }
+    char word[48];
+    int idx = -1;
+    int n = 0;
+    if ((sscanf(key, "guard.%47[a-z]%n", word, &n) == 1) && (key[n] == '\0') &&
+        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        *d = kd(T_BOOL, &m->region_guarded[idx], 0, 0);
+        return true;
+    }
+    if ((sscanf(key, "contact.%47[a-z]%n", word, &n) == 1) && (key[n] == '\0') &&
+        ((idx = name_index(word, contact_names, IG_CONTACT_COUNT)) >= 0)) {
+        *d = kd(T_BOOL, &m->contact_guarded[idx], 0, 0);
+        return true;
+    }
+    if ((sscanf(key, "force_limit_N.%47[a-z]%n", word, &n) == 1) && (key[n] == '\0') &&
+        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        *d = kd(T_FLOAT, &m->force_limit_N[idx], 1, 100000);
+        return true;
+    }
+    unsigned p = 0;
+    if ((sscanf(key, "zone.%u.%47[a-z]%n", &p, word, &n) == 2) && (key[n] == '\0') && (p < IG_MAX_POINTS) &&
+        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        *d = kd(T_ZONE, &m->zone[p][idx], 0, 0);
+        return true;
+    }
+    unsigned j = 0;
+    if ((sscanf(key, "cia402.joint%u.%47[a-z_]%n", &j, word, &n) == 2) && (key[n] == '\0') &&
+        (j < IG_CIA402_MAX_JOINTS)) {
+        ig_cia402_joint_config *jc = &a->cia402.joint[j];
+        if (strcmp(word, "node_id") == 0) {
+            *d = kd(T_U8, &jc->node_id, 1, 127);
+        } else if (strcmp(word, "tpdo_id") == 0) {
+            *d = kd(T_U16, &jc->tpdo_id, 1, 0x7FF);
+        } else if (strcmp(word, "rpdo_id") == 0) {
+            *d = kd(T_U16, &jc->rpdo_id, 1, 0x7FF);
+        } else if (strcmp(word, "counts_per_rad") == 0) {
+            *d = kd(T_DOUBLE, &jc->counts_per_rad, -1e12, 1e12);
+        } else if (strcmp(word, "vel_units_per_rad_s") == 0) {
+            *d = kd(T_DOUBLE, &jc->vel_units_per_rad_s, -1e12, 1e12);
+        } else if (strcmp(word, "vel_abs_max_rad_s") == 0) {
+            *d = kd(T_FLOAT, &jc->vel_abs_max_rad_s, 0, 1000);
+        } else {
+            return false;
+        }
+        return true;
+    }
+    return false;
+}
+
+static void fmt_err(char *err, size_t len, const char *fmt, ...)
+{
+    if ((err == NULL) || (len == 0u)) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+static bool parse_double(const char *v, double *out)
+{
+    if (*v == '\0') {
+        return false;
+    }
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(v, &end);
+    if ((end == v) || (*end != '\0') || (errno != 0) || !isfinite(x)) {
+        return false;
+    }
+    *out = x;
+    return true;
+}
+
+static bool parse_integer(const char *v, long long *out)
+{
+    if ((*v == '\0') || (*v == '+')) {
+        return false;
+    }
+    char *end = NULL;
+    errno = 0;
+    const long long x = strtoll(v, &end, 0);
+    if ((end == v) || (*end != '\0') || (errno != 0)) {
+        return false;
+    }
+    *out = x;
+    return true;
+}
+
+static bool parse_bool(const char *v, bool *out)
+{
+    if ((strcmp(v, "yes") == 0) || (strcmp(v, "true") == 0) || (strcmp(v, "1") == 0)) {
+        *out = true;
+        return true;
+    }
+    if ((strcmp(v, "no") == 0) || (strcmp(v, "false") == 0) || (strcmp(v, "0") == 0)) {
+        *out = false;
+        return true;
+    }
+    return false;
+}
+
+/* Applies value v to d; on error writes "what is wrong" into msg. */
+static bool apply_value(ig_target_settings *s, const key_desc *d, const char *v, char *msg, size_t msg_len)
+{
+    double x = 0.0;
+    long long i = 0;
+    switch (d->type) {
+    case T_FLOAT:
+    case T_DOUBLE:
+        if (!parse_double(v, &x)) {
+            fmt_err(msg, msg_len, "'%s' is not a finite number", v);
+            return false;
+        }
+        if ((x < d->min) || (x > d->max)) {
+            fmt_err(msg, msg_len, "%s is out of range [%g, %g]", v, d->min, d->max);
+            return false;
+        }
+        if (d->type == T_FLOAT) {
+            *(float *)d->ptr = (float)x;
+        } else {
+            *(double *)d->ptr = x;
+        }
+        return true;
+    case T_U8:
+    case T_U16:
+    case T_U32:
+    case T_INT:
+        if (!parse_integer(v, &i)) {
+            fmt_err(msg, msg_len, "'%s' is not an integer", v);
+            return false;
+        }
+        if (((double)i < d->min) || ((double)i > d->max)) {
+            fmt_err(msg, msg_len, "%s is out of range [%.0f, %.0f]", v, d->min, d->max);
+            return false;
+        }
+        if (d->type == T_U8) {
+            *(uint8_t *)d->ptr = (uint8_t)i;
+        } else if (d->type == T_U16) {
+            *(uint16_t *)d->ptr = (uint16_t)i;
+        } else if (d->type == T_U32) {
+            *(uint32_t *)d->ptr = (uint32_t)i;
+        } else {
+            *(int *)d->ptr = (int)i;
+        }
+        return true;
+    case T_BOOL:
+        if (!parse_bool(v, (bool *)d->ptr)) {
+            fmt_err(msg, msg_len, "'%s' is not yes or no", v);
+            return false;
+        }
+        return true;
+    case T_BASIS: {
+        ig_monitor_basis *b = d->ptr;
+        if (strcmp(v, "map") == 0) {
+            *b = IG_MONITOR_BASIS_MAP;
+        } else if (strcmp(v, "iso") == 0) {
+            *b = IG_MONITOR_BASIS_ISO;
+        } else if (strcmp(v, "min") == 0) {
+            *b = IG_MONITOR_BASIS_MIN;
+        } else {
+            fmt_err(msg, msg_len, "'%s' is not one of map, iso, min", v);
+            return false;
+        }
+        return true;
+    }
+    case T_ZONE: {
+        ig_monitor_zone *z = d->ptr;
+        if (strcmp(v, "off") == 0) {
+            z->enabled = false;
+            z->z_min_m = 0.0f;
+            z->z_max_m = 0.0f;
+            return true;
+        }
+        char a[64], b[64], extra[2];
+        double lo = 0.0, hi = 0.0;
+        if ((sscanf(v, "%63s %63s %1s", a, b, extra) != 2) || !parse_double(a, &lo) || !parse_double(b, &hi)) {
+            fmt_err(msg, msg_len, "'%s' is not 'off' or two heights 'z_min_m z_max_m'", v);
+            return false;
+        }
+        if ((lo > hi) || (fabs(lo) > 100.0) || (fabs(hi) > 100.0)) {
+            fmt_err(msg, msg_len, "'%s': need z_min_m <= z_max_m within [-100, 100] m", v);
+            return false;
+        }
+        z->enabled = true;
+        z->z_min_m = (float)lo;
+        z->z_max_m = (float)hi;
+        return true;
+    }
+    case T_STOP: {
+        if (strcmp(v, "none") == 0) {
+            s->stop_kind = IG_LINUX_STOP_NONE;
+            return true;
+        }
+        if (strncmp(v, "file:", 5) == 0) {
+            const size_t n = strlen(v + 5);
+            if ((n == 0u) || (n >= IG_CONFIG_PATH_MAX)) {
+                fmt_err(msg, msg_len, "file path must be 1..%u characters", IG_CONFIG_PATH_MAX - 1u);
+                return false;
+            }
+            s->stop_kind = IG_LINUX_STOP_FILE;
+            memcpy(s->stop_path, v + 5, n + 1u);
+            return true;
+        }
+        if (strncmp(v, "can:", 4) == 0) {
+            if (!parse_integer(v + 4, &i) || (i < 1) || (i > 0x7FF)) {
+                fmt_err(msg, msg_len, "'%s': CAN id must be an 11-bit id 0x001..0x7FF", v);
+                return false;
+            }
+            s->stop_kind = IG_LINUX_STOP_CAN;
+            s->stop_can_id = (uint32_t)i;
+            return true;
+        }
+        fmt_err(msg, msg_len, "'%s' is not none, file:PATH or can:ID", v);
+        return false;
+    }
+    case T_PATH: {
+        char *dst = d->ptr;
+        if (strcmp(v, "none") == 0) {
+            dst[0] = '\0';
+            return true;
+        }
+        const size_t n = strlen(v);
+        if (n >= IG_CONFIG_PATH_MAX) {
+            fmt_err(msg, msg_len, "path longer than %u characters", IG_CONFIG_PATH_MAX - 1u);
+            return false;
+        }
+        memcpy(dst, v, n + 1u);
+        return true;
+    }
+    default:
+        fmt_err(msg, msg_len, "internal: unknown value type");
+        return false;
+    }
+}
+
+static bool is_space(char c)
+{
+    return (c == ' ') || (c == '\t') || (c == '\r');
+}
+
+/* Trim in place: returns the first non-space char, cuts trailing spaces. */
+static char *trim(char *p)
+{
+    while (is_space(*p)) {
+        p++;
+    }
+    size_t n = strlen(p);
+    while ((n > 0u) && is_space(p[n - 1u])) {
+        p[--n] = '\0';
+    }
+    return p;
+}
+
+static bool key_chars_ok(const char *k)
+{
+    if (*k == '\0') {
+        return false;
+    }
+    for (; *k != '\0'; k++) {
+        const char c = *k;
+        const bool ok = ((c >= 'a') && (c <= 'z')) || ((c >= 'A') && (c <= 'Z')) || ((c >= '0') && (c <= '9')) ||
+                        (c == '_') || (c == '.');
+        if (!ok) {
+            return false;
+        }
+    }
+    return true;
+}
+
+ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_target_settings *s, char *err,
+                          size_t err_len)
+{
+    if ((s == NULL) || ((text == NULL) && (len > 0u))) {
+        fmt_err(err, err_len, "internal: NULL argument");
+        return IG_E_ARG;
+    }
+    if (fname == NULL) {
+        fname = "(config)";
+    }
+    if (len > IG_CONFIG_MAX_BYTES) {
+        fmt_err(err, err_len, "%s: file larger than %u bytes", fname, IG_CONFIG_MAX_BYTES);
+        return IG_E_FORMAT;
+    }
+    /* work on a copy: nothing is applied unless the whole file is good */
+    static ig_target_settings work;
+    work = *s;
+    (void)snprintf(work.file_name, sizeof work.file_name, "%s", fname);
+    size_t pos = 0u;
+    uint32_t line_no = 0u;
+    while (pos < len) {
+        line_no++;
+        size_t end = pos;
+        while ((end < len) && (text[end] != '\n')) {
+            end++;
+        }
+        const size_t n = end - pos;
+        if (n >= IG_CONFIG_MAX_LINE) {
+            fmt_err(err, err_len, "%s:%u: line longer than %u characters", fname, line_no, IG_CONFIG_MAX_LINE - 1u);
+            return IG_E_FORMAT;
+        }
+        char buf[IG_CONFIG_MAX_LINE];
+        memcpy(buf, text + pos, n);
+        buf[n] = '\0';
+        pos = (end < len) ? (end + 1u) : end;
+        if (memchr(buf, '\0', n) != NULL) {
+            fmt_err(err, err_len, "%s:%u: NUL byte in line", fname, line_no);
+            return IG_E_FORMAT;
+        }
+        char *hash = strchr(buf, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        char *l = trim(buf);
+        if (*l == '\0') {
+            continue;
+        }
+        char *eq = strchr(l, '=');
+        if (eq == NULL) {
+            fmt_err(err, err_len, "%s:%u: '%.60s': expected 'key = value'", fname, line_no, l);
+            return IG_E_FORMAT;
+        }
+        *eq = '\0';
+        char *key = trim(l);
+        char *val = trim(eq + 1);
+        if (!key_chars_ok(key) || (strlen(key) >= sizeof work.key_set[0])) {
+            fmt_err(err, err_len, "%s:%u: '%.60s': not a valid key name", fname, line_no, key);
+            return IG_E_FORMAT;
+        }
+        if (*val == '\0') {
+            fmt_err(err, err_len, "%s:%u: %s: missing value", fname, line_no, key);
+            return IG_E_FORMAT;
+        }
+        for (uint16_t k = 0u; k < work.n_keys_set; k++) {
+            if (strcmp(work.key_set[k], key) == 0) {
+                fmt_err(err, err_len, "%s:%u: %s: set twice (first on line %u)", fname, line_no, key,
+                        work.key_line[k]);
+                return IG_E_CONFIG;
+            }
+        }
+        key_desc d;
+        if (!lookup(&work, key, &d)) {
+            fmt_err(err, err_len, "%s:%u: %s: unknown key (see docs/configuration.md)", fname, line_no, key);
+            return IG_E_CONFIG;
+        }
+        char msg[200];
+        if (!apply_value(&work, &d, val, msg, sizeof msg)) {
+            fmt_err(err, err_len, "%s:%u: %s: %s", fname, line_no, key, msg);
+            return IG_E_RANGE;
+        }
+        if (work.n_keys_set >= IG_CONFIG_MAX_KEYS) {
+            fmt_err(err, err_len, "%s:%u: %s: more than %u keys", fname, line_no, key, IG_CONFIG_MAX_KEYS);
+            return IG_E_CONFIG;
+        }
+        (void)snprintf(work.key_set[work.n_keys_set], sizeof work.key_set[0], "%s", key);
+        work.key_line[work.n_keys_set] = line_no;
+        work.n_keys_set++;
+    }
+    *s = work;
+    return IG_OK;
+}
+
+ig_status ig_config_load_file(const char *path, ig_target_settings *s, char *err, size_t err_len)
+{
+    if ((path == NULL) || (s == NULL)) {
+        fmt_err(err, err_len, "internal: NULL argument");
+        return IG_E_ARG;
+    }
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        fmt_err(err, err_len, "%s: cannot read (%s)", path, strerror(errno));
+        return IG_E_IO;
+    }
+    static char buf[IG_CONFIG_MAX_BYTES + 1u];
+    const size_t n = fread(buf, 1u, sizeof buf, fp);
+    const bool failed = ferror(fp) != 0;
+    (void)fclose(fp);
+    if (failed) {
+        fmt_err(err, err_len, "%s: cannot read (I/O error)", path);
+        return IG_E_IO;
+    }
+    return ig_config_parse(buf, n, path, s, err, err_len);
+}
+
+const char *ig_config_key_for_monitor_fault(ig_monitor_fault f)
+{
+    switch (f) {
+    case IG_MONITOR_FAULT_CFG_POINT_MASK: return "point_mask";
+    case IG_MONITOR_FAULT_CFG_CYCLE: return "--rate";
+    case IG_MONITOR_FAULT_CFG_LATENCY: return "latency_s";
+    case IG_MONITOR_FAULT_CFG_ACCEL: return "cart_accel_max_m_s2";
+    case IG_MONITOR_FAULT_CFG_BASIS: return "basis";
+    case IG_MONITOR_FAULT_CFG_MAP: return "basis";
+    case IG_MONITOR_FAULT_CFG_REGIONS: return "guard.*";
+    case IG_MONITOR_FAULT_CFG_CONTACTS: return "contact.*";
+    case IG_MONITOR_FAULT_CFG_FORCE_LIMIT: return "force_limit_N.*";
+    case IG_MONITOR_FAULT_CFG_DEFLECTION_LIMIT: return "chest_deflection_limit_mm";
+    case IG_MONITOR_FAULT_CFG_UNCERTAINTY: return "model_uncertainty_factor";
+    case IG_MONITOR_FAULT_CFG_ZONE: return "zone.*";
+    case IG_MONITOR_FAULT_CFG_ZONE_MARGIN: return "zone_margin_m";
+    case IG_MONITOR_FAULT_CFG_POS_MARGIN: return "pos_margin_rad";
+    case IG_MONITOR_FAULT_CFG_VEL_MARGIN: return "vel_margin_rel";
+    case IG_MONITOR_FAULT_CFG_CONSISTENCY: return "consistency_tol_rad";
+    case IG_MONITOR_FAULT_CFG_STALE: return "stale_cycles";
+    case IG_MONITOR_FAULT_CFG_INPUT_FAULT: return "input_fault_cycles";
+    case IG_MONITOR_FAULT_CFG_OVERSPEED: return "overspeed_cycles";
+    case IG_MONITOR_FAULT_CFG_STOP_RAMP: return "stop_ramp_cycles";
+    case IG_MONITOR_FAULT_CFG_STOP_TIMEOUT: return "stop_timeout_cycles";
+    case IG_MONITOR_FAULT_CFG_STANDSTILL: return "standstill_rad_s";
+    case IG_MONITOR_FAULT_CFG_STARTUP: return "startup_cycles";
+    case IG_MONITOR_FAULT_CFG_PAYLOAD: return "payload_mass_max_kg";
+    case IG_MONITOR_FAULT_CFG_DIRECTION: return "direction_eps_m_s";
+    default: return "";
+    }
+}
+
+uint32_t ig_config_line_of(const ig_target_settings *s, const char *key)
+{
+    if ((s == NULL) || (key == NULL)) {
+        return 0u;
+    }
+    const size_t kl = strlen(key);
+    const bool wildcard = (kl >= 2u) && (key[kl - 1u] == '*');
+    for (uint16_t k = 0u; k < s->n_keys_set; k++) {
+        if (wildcard ? (strncmp(s->key_set[k], key, kl - 1u) == 0) : (strcmp(s->key_set[k], key) == 0)) {
+            return s->key_line[k];
+        }
+    }
+    return 0u;
+}

@@ -1,0 +1,295 @@
+/* impactguard (Linux target): the fixed-step monitor loop on SocketCAN.
+ *
+ *   impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402]
+ *               [--config FILE] [--log FILE] [--quiet] [--cycles N]
+ *
+ * Exit status: 0 after a safe stop (signal or --cycles), 1 on a runtime
+ * failure (the stop output is asserted first), 2 for bad arguments, an
+ * unknown robot, a bad configuration, or a missing/down interface (one
+ * line on stderr). Host code. */
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "firmware/app/ig_app.h"
+#include "firmware/targets/linux/ig_canlog.h"
+#include "firmware/targets/linux/ig_config_file.h"
+#include "hal/linux/ig_hal_linux.h"
+#include "models/rbd/ig_robot.h"
+
+static volatile sig_atomic_t g_stop_signal = 0;
+
+static void on_signal(int sig)
+{
+    g_stop_signal = sig;
+}
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402] [--config FILE]\n"
+                "                   [--log FILE] [--quiet] [--cycles N]\n");
+}
+
+static int fail2(const char *msg)
+{
+    fprintf(stderr, "impactguard: %s\n", msg);
+    return 2;
+}
+
+static bool parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
+{
+    if ((s == NULL) || (*s == '\0') || (*s == '-') || (*s == '+')) {
+        return false;
+    }
+    char *end = NULL;
+    errno = 0;
+    const unsigned long v = strtoul(s, &end, 10);
+    if ((*end != '\0') || (errno != 0) || (v < lo) || (v > hi)) {
+        return false;
+    }
+    *out = (uint32_t)v;
+    return true;
+}
+
+static const char *region_name(int8_t r)
+{
+    static const char *const names[] = {"frontal", "nasal", "larynx", "chest"};
+    return ((r >= 0) && (r < 4)) ? names[r] : "-";
+}
+
+static void print_status(const ig_app *app, double t_s, uint32_t overruns)
+{
+    const ig_monitor_outputs *o = ig_app_outputs(app);
+    const ig_app_counters *c = ig_app_get_counters(app);
+    printf("t=%.1fs state=%s alpha=%.3f limit=p%d/%s fault=%s stop=%d rx=%u tx=%u bad_crc=%u bad_seq=%u bad_len=%u "
+           "range=%u overflow=%u tx_full=%u bus_off=%u err_frames=%u overruns=%u\n",
+           t_s, ig_monitor_state_name(o->state), (double)o->alpha, (int)o->limiting_point, region_name(o->limiting_region),
+           ig_monitor_fault_name(o->fault), ig_app_stop_asserted(app) ? 1 : 0, c->rx_frames, c->tx_frames, c->rx_bad_crc,
+           c->rx_bad_sequence, c->rx_bad_length, c->rx_out_of_range, c->rx_overflows, c->tx_full, c->bus_off_events,
+           c->rx_error_frames, overruns);
+    (void)fflush(stdout);
+}
+
+/* Large objects live in static storage, not on the stack. */
+static ig_target_settings g_settings;
+static ig_app g_app;
+static ig_hal_linux g_lx;
+static ig_canlog g_log;
+
+int main(int argc, char **argv)
+{
+    const char *iface = NULL, *robot_name = NULL, *config_path = NULL, *log_path = NULL, *profile_name = "native";
+    uint32_t rate_hz = 1000u, max_cycles = 0u;
+    bool quiet = false;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const bool has_val = (i + 1) < argc;
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = true;
+        } else if ((strcmp(a, "--can") == 0) && has_val) {
+            iface = argv[++i];
+        } else if ((strcmp(a, "--robot") == 0) && has_val) {
+            robot_name = argv[++i];
+        } else if ((strcmp(a, "--config") == 0) && has_val) {
+            config_path = argv[++i];
+        } else if ((strcmp(a, "--log") == 0) && has_val) {
+            log_path = argv[++i];
+        } else if ((strcmp(a, "--profile") == 0) && has_val) {
+            profile_name = argv[++i];
+        } else if ((strcmp(a, "--rate") == 0) && has_val) {
+            if (!parse_u32(argv[++i], 10u, 4000u, &rate_hz)) {
+                char m[160];
+                snprintf(m, sizeof m, "--rate '%s': must be an integer 10..4000 (Hz)", argv[i]);
+                return fail2(m);
+            }
+        } else if ((strcmp(a, "--cycles") == 0) && has_val) {
+            if (!parse_u32(argv[++i], 1u, 4000000000u, &max_cycles)) {
+                char m[160];
+                snprintf(m, sizeof m, "--cycles '%s': must be an integer 1..4000000000", argv[i]);
+                return fail2(m);
+            }
+        } else {
+            char m[200];
+            snprintf(m, sizeof m, "%s: unknown option or missing value (try --help)", a);
+            return fail2(m);
+        }
+    }
+    if (iface == NULL) {
+        return fail2("--can IFACE is required (e.g. --can vcan0)");
+    }
+    if (robot_name == NULL) {
+        return fail2("--robot R is required");
+    }
+    const ig_robot_desc *robot = ig_robot_find(robot_name);
+    if (robot == NULL) {
+        char m[400];
+        size_t n = (size_t)snprintf(m, sizeof m, "--robot '%s': unknown robot (known:", robot_name);
+        for (size_t k = 0; (k < ig_robot_count()) && (n < sizeof m - 40u); k++) {
+            n += (size_t)snprintf(m + n, sizeof m - n, " %s", ig_robot_at(k)->name);
+        }
+        snprintf(m + n, sizeof m - n, ")");
+        return fail2(m);
+    }
+    ig_app_profile profile;
+    if (strcmp(profile_name, "native") == 0) {
+        profile = IG_APP_PROFILE_NATIVE;
+    } else if (strcmp(profile_name, "cia402") == 0) {
+        profile = IG_APP_PROFILE_CIA402;
+    } else {
+        char m[160];
+        snprintf(m, sizeof m, "--profile '%s': must be native or cia402", profile_name);
+        return fail2(m);
+    }
+    if (ig_app_config_default(&g_settings.app, robot, profile, rate_hz) != IG_OK) {
+        return fail2("internal: no default configuration for this robot and rate");
+    }
+    ig_target_settings_defaults(&g_settings);
+    char err[512];
+    if ((config_path != NULL) && (ig_config_load_file(config_path, &g_settings, err, sizeof err) != IG_OK)) {
+        return fail2(err);
+    }
+
+    ig_hal_linux_config lc;
+    memset(&lc, 0, sizeof lc);
+    lc.ifname = iface;
+    lc.want_fd = g_settings.app.bus.fd;
+    lc.rcvbuf_bytes = g_settings.rcvbuf_bytes;
+    lc.sched_fifo = g_settings.sched_fifo_priority > 0;
+    lc.fifo_priority = g_settings.sched_fifo_priority;
+    lc.lock_memory = g_settings.lock_memory;
+    lc.watchdog_path = (g_settings.watchdog_path[0] != '\0') ? g_settings.watchdog_path : NULL;
+    lc.stop_kind = g_settings.stop_kind;
+    lc.stop_path = g_settings.stop_path;
+    lc.stop_can_id = g_settings.stop_can_id;
+    if (ig_hal_linux_open(&g_lx, &lc, err, sizeof err) != IG_OK) {
+        return fail2(err);
+    }
+    ig_hal lx_hal = ig_hal_linux_hal(&g_lx);
+    ig_hal hal = lx_hal;
+    FILE *log_fp = NULL;
+    if (log_path != NULL) {
+        log_fp = fopen(log_path, "w");
+        if (log_fp == NULL) {
+            snprintf(err, sizeof err, "--log '%s': cannot open (%s)", log_path, strerror(errno));
+            ig_hal_linux_close(&g_lx, true);
+            return fail2(err);
+        }
+        hal = ig_canlog_wrap(&g_log, &lx_hal, log_fp, iface, ig_hal_linux_realtime_offset_us());
+    }
+    const ig_status ist = ig_app_init(&g_app, &g_settings.app, &hal);
+    if (ist != IG_OK) {
+        const ig_monitor_fault mf = g_app.monitor.fault;
+        const char *key = ig_config_key_for_monitor_fault(mf);
+        if ((mf != IG_MONITOR_FAULT_NONE) && (key[0] != '\0')) {
+            const uint32_t line = ig_config_line_of(&g_settings, key);
+            if (line > 0u) {
+                snprintf(err, sizeof err, "%s:%u: %s: refused by the monitor (%s)", g_settings.file_name, line, key,
+                         ig_monitor_fault_name(mf));
+            } else {
+                snprintf(err, sizeof err, "configuration refused by the monitor: %s (%s, default value)",
+                         ig_monitor_fault_name(mf), key);
+            }
+        } else if (g_app.init_error == IG_APP_INIT_BUS_LOAD) {
+            snprintf(err, sizeof err,
+                     "configuration refused: worst-case bus load %.1f %% is above the 70 %% guideline "
+                     "(profile %s, %u Hz, %u joints, %s %u kbit/s; use CAN FD or a lower --rate)",
+                     (double)g_app.bus_load_ppm / 1e4, profile_name, rate_hz, (unsigned)robot->n_joints,
+                     g_settings.app.bus.fd ? "FD" : "classic", (unsigned)(g_settings.app.bus.nominal_bps / 1000u));
+        } else if (g_app.init_error == IG_APP_INIT_FD_UNAVAILABLE) {
+            snprintf(err, sizeof err, "bus.fd = yes but %s is not CAN FD capable (MTU 16)", iface);
+        } else if (g_app.init_error == IG_APP_INIT_CIA402) {
+            snprintf(err, sizeof err,
+                     "configuration refused: CiA 402 settings (cia402.*) inconsistent: node ids 1..127, "
+                     "distinct 11-bit COB-IDs, finite non-zero scalings, one joint per robot joint");
+        } else if (g_app.init_error == IG_APP_INIT_CYCLE_MISMATCH) {
+            snprintf(err, sizeof err, "internal: monitor cycle differs from --rate");
+        } else if (ist == IG_E_CONFIG) {
+            snprintf(err, sizeof err,
+                     "configuration refused: an application setting is out of range (see docs/configuration.md)");
+        } else {
+            snprintf(err, sizeof err, "cannot start the monitor on %s (status %d)", iface, (int)ist);
+        }
+        (void)ig_hal_stop_output_set(&lx_hal, true);
+        ig_hal_linux_close(&g_lx, true);
+        if (log_fp != NULL) {
+            (void)fclose(log_fp);
+        }
+        return fail2(err);
+    }
+    const uint32_t warn = ig_hal_linux_warnings(&g_lx);
+    if ((warn != 0u) && !quiet) {
+        fprintf(stderr, "impactguard: warning:%s%s%s%s\n", (warn & IG_LINUX_WARN_SCHED) ? " SCHED_FIFO refused" : "",
+                (warn & IG_LINUX_WARN_MLOCK) ? " mlockall refused" : "",
+                (warn & IG_LINUX_WARN_RCVBUF) ? " receive buffer size refused" : "",
+                (warn & IG_LINUX_WARN_TIMESTAMP) ? " no receive timestamps" : "");
+    }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(SIGINT, &sa, NULL);
+    (void)sigaction(SIGTERM, &sa, NULL);
+
+    if (!quiet) {
+        printf("impactguard: %s on %s, profile %s, %u Hz, %u joints%s%s\n", robot->name, iface, profile_name, rate_hz,
+               (unsigned)robot->n_joints, g_settings.app.bus.fd ? ", CAN FD" : "", log_path ? ", logging" : "");
+        (void)fflush(stdout);
+    }
+    if (ig_hal_tick_start(&hal, g_settings.app.cycle_us) != IG_OK) {
+        (void)ig_hal_stop_output_set(&hal, true);
+        ig_hal_linux_close(&g_lx, true);
+        return fail2("cannot start the cycle timer");
+    }
+    const uint32_t status_every = rate_hz; /* once a second */
+    uint32_t cycles = 0u, overruns = 0u;
+    bool stopping = false;
+    int exit_code = 0;
+    uint64_t max_late_us = 0u;
+    for (;;) {
+        ig_hal_tick t;
+        if (ig_hal_tick_wait(&hal, &t) != IG_OK) {
+            exit_code = 1;
+            break;
+        }
+        ig_app_note_tick(&g_app, &t);
+        overruns = t.overruns_total;
+        if (t.woke_us > t.deadline_us && (t.woke_us - t.deadline_us) > max_late_us) {
+            max_late_us = t.woke_us - t.deadline_us;
+        }
+        if (!stopping && ((g_stop_signal != 0) || ((max_cycles != 0u) && (cycles >= max_cycles)))) {
+            stopping = true;
+            ig_app_request_safe_stop(&g_app);
+            if (!quiet) {
+                printf("impactguard: %s: safe stop\n", (g_stop_signal != 0) ? "signal" : "cycle count reached");
+                (void)fflush(stdout);
+            }
+        }
+        ig_app_cycle(&g_app);
+        cycles++;
+        if (!quiet && ((cycles % status_every) == 0u)) {
+            print_status(&g_app, (double)cycles / (double)rate_hz, overruns);
+        }
+        if (stopping && ig_app_safe_stop_complete(&g_app)) {
+            break;
+        }
+    }
+    /* leave with the stop output asserted, whatever happened */
+    (void)ig_hal_stop_output_set(&hal, true);
+    if (!quiet) {
+        print_status(&g_app, (double)cycles / (double)rate_hz, overruns);
+        printf("impactguard: stopped after %u cycles, overruns %u, max wake-up lateness %llu us, stop output %s\n",
+               cycles, overruns, (unsigned long long)max_late_us, ig_app_stop_asserted(&g_app) ? "asserted" : "released");
+    }
+    if (log_fp != NULL) {
+        (void)fclose(log_fp);
+    }
+    ig_hal_linux_close(&g_lx, true);
+    return exit_code;
+}

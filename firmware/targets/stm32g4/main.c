@@ -1,0 +1,59 @@
+/* The STM32G474 firmware: board bring-up, then the fixed-rate loop of
+ * firmware/app around the monitor. Build-time choices (make firmware
+ * FW_ROBOT=... FW_RATE_HZ=..., see firmware/targets/stm32g4/module.mk and
+ * docs/flashing.md): the robot description and the cycle rate; the bus is the
+ * app's default (1 Mbit/s classic CAN, native profile).
+ * Any failure at start-up returns to the reset handler, which asserts the
+ * stop output and waits: the robot stays stopped, visibly. MCU only. */
+#include "firmware/app/ig_app.h"
+#include "hal/stm32g4/ig_stm32g4_board.h"
+#include "models/rbd/ig_robot.h"
+
+#ifndef IG_FW_ROBOT
+#define IG_FW_ROBOT "panda"
+#endif
+#ifndef IG_FW_RATE_HZ
+#define IG_FW_RATE_HZ 1000u
+#endif
+/* sample points: 80 % nominal, 75 % data (the whole bus must use the same
+ * bit timing; docs/flashing.md) */
+#define IG_FW_NOMINAL_SAMPLE_PERMILLE 800u
+#define IG_FW_DATA_SAMPLE_PERMILLE 750u
+
+void ig_firmware_main(void);
+
+static ig_stm32g4_board board;
+static ig_hal hal;
+static ig_app_config app_cfg;
+static ig_app app;
+
+void ig_firmware_main(void)
+{
+    if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_NATIVE, IG_FW_RATE_HZ) !=
+        IG_OK) {
+        return;
+    }
+    ig_fdcan_config can = {IG_BOARD_SYSCLK_HZ,
+                           app_cfg.bus.nominal_bps,
+                           IG_FW_NOMINAL_SAMPLE_PERMILLE,
+                           app_cfg.bus.data_bps,
+                           IG_FW_DATA_SAMPLE_PERMILLE,
+                           app_cfg.bus.fd,
+                           true};
+    if (ig_stm32g4_board_init(&board, &can, &hal) != IG_OK) {
+        return;
+    }
+    if (ig_app_init(&app, &app_cfg, &hal) != IG_OK) {
+        return;
+    }
+    if (ig_hal_tick_start(&hal, app_cfg.cycle_us) != IG_OK) {
+        return;
+    }
+    for (;;) {
+        ig_hal_tick tick;
+        if (ig_hal_tick_wait(&hal, &tick) == IG_OK) {
+            ig_app_note_tick(&app, &tick);
+        }
+        ig_app_cycle(&app);
+    }
+}

@@ -1,0 +1,35 @@
+# firmware/targets/stm32g4: `make firmware` builds the STM32G474 image
+#   build/stm32g4/impactguard.elf, .bin, .hex
+# from the freestanding library in Cortex-M4F objects (build/arm/lib/libig_fs.a,
+# see tests/target/module.mk: FS_SRCS, FS_REAL_SRCS, TABLE_SRCS; only what the
+# firmware references is linked, --gc-sections) plus the MCU-only sources
+# below, with hal/stm32g4/stm32g474re.ld (the budget: 128 KiB flash, 32 KiB
+# RAM). The checks (hal/stm32g4/check_firmware.sh: no heap/stdio symbols,
+# flash/RAM budget, worst-case stack) run in TEST_SCRIPTS and BENCH_CMDS.
+# (Included from hal/stm32g4/module.mk: the root Makefile reads two levels.)
+IG_FW_STM32G4_MK := 1
+FW_ROBOT ?= panda
+FW_RATE_HZ ?= 1000
+FW_MCU_SRCS := firmware/targets/stm32g4/main.c hal/stm32g4/ig_stm32g4_startup.c hal/stm32g4/ig_stm32g4_board.c \
+               hal/stm32g4/ig_crt0.c hal/stm32g4/ig_rt.c
+FW_MCU_OBJS := $(FW_MCU_SRCS:%.c=build/arm/obj/%.o)
+FW_LD := hal/stm32g4/stm32g474re.ld
+
+# the robot and rate are compiled into main.o only
+build/arm/obj/firmware/targets/stm32g4/main.o: firmware/targets/stm32g4/main.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_FLAGS) -DIG_FW_ROBOT='"$(FW_ROBOT)"' -DIG_FW_RATE_HZ=$(FW_RATE_HZ)u -MMD -MP -c $< -o $@
+
+build/stm32g4/impactguard.elf: $(FW_MCU_OBJS) build/arm/lib/libig_fs.a $(FW_LD)
+	@mkdir -p $(@D)
+	$(ARM_CC) -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -nostdlib -Wl,--gc-sections \
+	    -Wl,--fatal-warnings -T $(FW_LD) -Wl,-Map,build/stm32g4/impactguard.map -o $@ \
+	    $(FW_MCU_OBJS) build/arm/lib/libig_fs.a -lgcc
+build/stm32g4/impactguard.bin: build/stm32g4/impactguard.elf
+	arm-none-eabi-objcopy -O binary $< $@
+build/stm32g4/impactguard.hex: build/stm32g4/impactguard.elf
+	arm-none-eabi-objcopy -O ihex $< $@
+
+FIRMWARE_TARGETS += build/stm32g4/impactguard.elf build/stm32g4/impactguard.bin build/stm32g4/impactguard.hex
+TEST_SCRIPTS += hal/stm32g4/check_firmware.sh
+BENCH_CMDS += hal/stm32g4/check_firmware.sh --bench

@@ -1,0 +1,9 @@
+# hal/stm32g4: the STM32G474 backend. The FDCAN driver is plain freestanding
+# C against a register block passed by pointer, so it is also in libig and
+# tested on the host against a fake block (tests/unit/test_fdcan_*.c).
+# The MCU-only parts (start-up, runtime, board, HAL glue) are linked only
+# into the images (firmware/targets/stm32g4/module.mk, tests/target/module.mk).
+FS_SRCS += hal/stm32g4/ig_fdcan.c
+ifndef IG_FW_STM32G4_MK
+include firmware/targets/stm32g4/module.mk
+endif

@@ -1,0 +1,78 @@
+/* ig_audit_report: shared report helpers (see the header). */
+#include "host_sim/audit/ig_audit_report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+bool ig_audit_mkdir(const char *dir, char *err, size_t err_len)
+{
+    struct stat st;
+    if (stat(dir, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            return true;
+        }
+        (void)snprintf(err, err_len, "--out: %s exists and is not a directory", dir);
+        return false;
+    }
+    if (mkdir(dir, 0755) != 0) {
+        (void)snprintf(err, err_len, "--out: cannot create %s (%s)", dir, strerror(errno));
+        return false;
+    }
+    return true;
+}
+
+bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name)
+{
+    int n = snprintf(buf, len, "%s/%s", dir, name);
+    return (n > 0) && ((size_t)n < len);
+}
+
+const char *ig_audit_num(char *buf, size_t len, double x, int decimals)
+{
+    if (!isfinite(x)) {
+        (void)snprintf(buf, len, "-");
+    } else {
+        (void)snprintf(buf, len, "%.*f", decimals, x);
+    }
+    return buf;
+}
+
+void ig_audit_json_num(FILE *f, double x)
+{
+    if (isfinite(x)) {
+        fprintf(f, "%.9g", x);
+    } else {
+        fputs("null", f);
+    }
+}
+
+void ig_audit_json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; (s != NULL) && (*s != '\0'); s++) {
+        unsigned char c = (unsigned char)*s;
+        if ((c == '"') || (c == '\\')) {
+            fputc('\\', f);
+            fputc((int)c, f);
+        } else if (c < 0x20u) {
+            fprintf(f, "\\u%04x", (unsigned)c);
+        } else {
+            fputc((int)c, f);
+        }
+    }
+    fputc('"', f);
+}
+
+void ig_audit_now_utc(char *buf, size_t len)
+{
+    time_t t = time(NULL);
+    struct tm tmv;
+    if (gmtime_r(&t, &tmv) == NULL) {
+        (void)snprintf(buf, len, "unknown");
+        return;
+    }
+    (void)strftime(buf, len, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+}

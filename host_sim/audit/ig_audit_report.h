@@ -1,0 +1,29 @@
+/* ig_audit_report: small helpers both audits use to write their reports
+ * (host): the output directory, numbers in text that never print "nan"
+ * where a reader expects a value, and JSON strings. */
+#ifndef IG_AUDIT_REPORT_H
+#define IG_AUDIT_REPORT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+/* Creates dir (one level, mode 0755) if it does not exist. false with a
+ * message in err if it cannot. */
+bool ig_audit_mkdir(const char *dir, char *err, size_t err_len);
+
+/* dir + "/" + name into buf; false if it does not fit. */
+bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name);
+
+/* A number for Markdown/CSV: "%.*f", or "-" when not finite. */
+const char *ig_audit_num(char *buf, size_t len, double x, int decimals);
+
+/* A number for JSON: %.9g, or null when not finite. */
+void ig_audit_json_num(FILE *f, double x);
+/* A JSON string literal (quotes and escapes). */
+void ig_audit_json_str(FILE *f, const char *s);
+
+/* The UTC time now, ISO 8601, for the report header. */
+void ig_audit_now_utc(char *buf, size_t len);
+
+#endif

@@ -1,0 +1,277 @@
+/* build/ig-demo: the main job in a minute (`make demo`).
+ *
+ * A Panda is asked to sweep its flange at 1.5 m/s toward a seated human's
+ * face (host_sim/scenarios/demo_face.scn, human_side.txt). The scenario is
+ * run twice in-process, in lockstep on the simulated bus: once without the
+ * monitor (the contact that would have happened) and once with the monitor
+ * (firmware/app over hal/sim, the same code as the targets). A live view
+ * shows the run with the monitor in real time (progress, requested and
+ * allowed speed, reflected mass, predicted nasal/larynx/chest forces
+ * against tolerance, alpha, state); then a summary compares both contacts
+ * with their injury indices, and build/demo/demo.svg plots speed against
+ * allowed speed and predicted force against tolerance over time.
+ *
+ *   ig-demo [--scenario FILE] [--human FILE] [--fast] [--svg FILE]
+ * --fast skips the real-time pacing of the live view. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "host_sim/plant/ig_plant_lockstep.h"
+
+#define MAX_SAMPLES 20000
+
+typedef struct {
+    double t, v_req, v_meas, v_allowed, mass, f_nasal, f_larynx, f_chest, alpha;
+    int state;
+} sample;
+
+static ig_plant_lockstep g_free;
+static ig_plant_lockstep g_mon;
+static ig_scenario g_scn;
+static sample g_s[MAX_SAMPLES];
+static size_t g_n;
+
+static void sleep_until(double t0, double t)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    double el = (double)now.tv_sec + 1e-9 * (double)now.tv_nsec - t0;
+    if (t > el) {
+        usleep((useconds_t)((t - el) * 1e6));
+    }
+}
+
+static void print_contact(const char *title, const ig_plant_contact_event *c)
+{
+    if (!c->happened) {
+        printf("  %-26s no contact\n", title);
+        return;
+    }
+    const ig_injury_indices *i = &c->ind;
+    printf("  %-26s %s at t=%.3f s: %.3f m/s, reflected mass %.2f kg\n", title, ig_plant_region_name(c->region),
+           c->t_s, c->speed_m_s, c->mass_kg);
+    printf("  %-26s peak force %6.1f N against %.0f N -> %s\n", "", i->peak_force_N, c->tolerance_N,
+           c->within_tolerance ? "within tolerance" : "EXCEEDS the tolerance");
+    printf("  %-26s HIC36 %.3f, head a3ms %.1f g, neck moment %.2f Nm, neck shear %.0f N, chest CC %.1f mm\n", "",
+           i->hic36, i->a3ms_head_g, i->neck_moment_Nm, i->neck_shear_N, i->chest_deflection_mm);
+}
+
+static double ymap(double v, double lo, double hi, double y0, double h)
+{
+    return y0 + h - (v - lo) / (hi - lo) * h;
+}
+
+static int write_svg(const char *path, double tol_nasal, double t_contact_free, double t_contact_mon)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return -1;
+    }
+    double tmax = g_n > 0 ? g_s[g_n - 1].t : 1.0;
+    const double W = 900, H = 620, x0 = 70, pw = 800, ph = 230;
+    double vmax = 1.6, fmax = 0.0;
+    for (size_t i = 0; i < g_n; i++) {
+        if (g_s[i].f_nasal < 99999.0) {
+            fmax = fmax > g_s[i].f_nasal ? fmax : g_s[i].f_nasal;
+        }
+    }
+    fmax = fmax < tol_nasal * 1.3 ? tol_nasal * 1.3 : fmax * 1.1;
+    fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='sans-serif' "
+               "font-size='12'>\n<rect width='100%%' height='100%%' fill='white'/>\n", W, H);
+    fprintf(f, "<text x='%.0f' y='22' font-size='15'>impactguard demo: Panda sweeping toward a seated human's face "
+               "(requested 1.5 m/s)</text>\n", x0);
+    const double py[2] = {50, 340};
+    const char *ttl[2] = {"flange speed (m/s)", "predicted worst-case force (N)"};
+    for (int k = 0; k < 2; k++) {
+        fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='none' stroke='#888'/>\n", x0, py[k], pw,
+                ph);
+        fprintf(f, "<text x='%.0f' y='%.0f'>%s</text>\n", x0, py[k] - 6, ttl[k]);
+        for (int g = 0; g <= 4; g++) {
+            double val = (k == 0 ? vmax : fmax) * g / 4.0;
+            fprintf(f, "<text x='%.0f' y='%.1f' text-anchor='end'>%.*f</text>\n", x0 - 4,
+                    ymap(val, 0, k == 0 ? vmax : fmax, py[k], ph) + 4, k == 0 ? 2 : 0, val);
+        }
+        for (int g = 0; g <= 6; g++) {
+            double t = tmax * g / 6.0;
+            fprintf(f, "<text x='%.1f' y='%.0f' text-anchor='middle'>%.1f s</text>\n", x0 + pw * g / 6.0,
+                    py[k] + ph + 14, t);
+        }
+    }
+    /* series */
+    struct {
+        int panel;
+        size_t off;
+        const char *color;
+        const char *label;
+    } ser[] = {
+        {0, offsetof(sample, v_req), "#d62728", "requested (controller)"},
+        {0, offsetof(sample, v_allowed), "#2ca02c", "allowed (monitor)"},
+        {0, offsetof(sample, v_meas), "#1f77b4", "actual"},
+        {1, offsetof(sample, f_nasal), "#9467bd", "nasal bone"},
+        {1, offsetof(sample, f_larynx), "#ff7f0e", "larynx"},
+        {1, offsetof(sample, f_chest), "#8c564b", "chest"},
+    };
+    for (size_t k = 0; k < sizeof ser / sizeof ser[0]; k++) {
+        double hi = ser[k].panel == 0 ? vmax : fmax;
+        fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5' points='", ser[k].color);
+        size_t step = g_n / 1500u + 1u;
+        for (size_t i = 0; i < g_n; i += step) {
+            double v = *(const double *)((const char *)&g_s[i] + ser[k].off);
+            if (v >= 99999.0) {
+                continue; /* unbounded prediction: not plotted */
+            }
+            if (v > hi) {
+                v = hi;
+            }
+            fprintf(f, "%.1f,%.1f ", x0 + pw * g_s[i].t / tmax, ymap(v, 0, hi, py[ser[k].panel], ph));
+        }
+        fprintf(f, "'/>\n<text x='%.0f' y='%.0f' fill='%s'>%s</text>\n", x0 + pw - 170,
+                py[ser[k].panel] + 16 + 14 * (double)(k % 3), ser[k].color, ser[k].label);
+    }
+    double yt = ymap(tol_nasal, 0, fmax, py[1], ph);
+    fprintf(f, "<line x1='%.0f' x2='%.0f' y1='%.1f' y2='%.1f' stroke='#9467bd' stroke-dasharray='6,4'/>\n", x0,
+            x0 + pw, yt, yt);
+    fprintf(f, "<text x='%.0f' y='%.1f' fill='#9467bd'>nasal tolerance %.0f N</text>\n", x0 + 6, yt - 4, tol_nasal);
+    double marks[2] = {t_contact_free, t_contact_mon};
+    const char *mlab[2] = {"contact without monitor", "contact with monitor"};
+    for (int k = 0; k < 2; k++) {
+        if (marks[k] < 0) {
+            continue;
+        }
+        double x = x0 + pw * marks[k] / tmax;
+        fprintf(f, "<line x1='%.1f' x2='%.1f' y1='%.0f' y2='%.0f' stroke='#444' stroke-dasharray='2,3'/>\n", x, x,
+                py[0], py[1] + ph);
+        fprintf(f, "<text x='%.1f' y='%.0f' font-size='10' fill='#444'>%s</text>\n", x + 3, py[0] + ph - 6 - 12 * k,
+                mlab[k]);
+    }
+    fprintf(f, "</svg>\n");
+    fclose(f);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *scn_path = "host_sim/scenarios/demo_face.scn";
+    const char *human_path = "host_sim/scenarios/human_side.txt";
+    const char *svg_path = "build/demo/demo.svg";
+    bool fast = false;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--fast") == 0) {
+            fast = true;
+        } else if (i + 1 < argc && strcmp(argv[i], "--scenario") == 0) {
+            scn_path = argv[++i];
+        } else if (i + 1 < argc && strcmp(argv[i], "--human") == 0) {
+            human_path = argv[++i];
+        } else if (i + 1 < argc && strcmp(argv[i], "--svg") == 0) {
+            svg_path = argv[++i];
+        } else {
+            fprintf(stderr, "ig-demo: unknown argument '%s' (--scenario FILE, --human FILE, --svg FILE, --fast)\n",
+                    argv[i]);
+            return 2;
+        }
+    }
+    char err[400];
+    if (ig_scenario_load(scn_path, &g_scn, err, sizeof err) != IG_OK) {
+        fprintf(stderr, "ig-demo: %s\n", err);
+        return 2;
+    }
+    ig_plant_human human;
+    if (ig_plant_human_load(human_path, &human, err, sizeof err) != IG_OK) {
+        fprintf(stderr, "ig-demo: %s\n", err);
+        return 2;
+    }
+    const ig_robot_desc *robot = ig_robot_find(g_scn.robot[0] != '\0' ? g_scn.robot : "panda");
+    if (robot == NULL) {
+        fprintf(stderr, "ig-demo: unknown robot '%s'\n", g_scn.robot);
+        return 2;
+    }
+    printf("impactguard demo: %s asked to move its flange at 1.5 m/s toward a seated human's face\n", robot->name);
+    printf("transport: in-process simulated CAN bus (hal/sim, lockstep, CAN FD); the same firmware/app code as "
+           "build/impactguard\n");
+    printf("scenario %s, human %s\n\n", scn_path, human_path);
+
+    /* 1. without the monitor */
+    if (ig_plant_lockstep_init(&g_free, robot, &g_scn, &human, 1u, false, true) != IG_OK) {
+        fprintf(stderr, "ig-demo: cannot set up the run without the monitor\n");
+        return 1;
+    }
+    while (ig_plant_lockstep_cycle(&g_free)) {
+    }
+    /* 2. with the monitor, live */
+    if (ig_plant_lockstep_init(&g_mon, robot, &g_scn, &human, 1u, true, true) != IG_OK) {
+        fprintf(stderr, "ig-demo: the monitor refused its configuration\n");
+        return 1;
+    }
+    bool tty = isatty(1) != 0;
+    struct timespec ts0;
+    clock_gettime(CLOCK_MONOTONIC, &ts0);
+    double t0 = (double)ts0.tv_sec + 1e-9 * (double)ts0.tv_nsec;
+    double pace = fast ? 0.0 : 4.0; /* 4x slower than real time: readable, well within a minute */
+    uint64_t k = 0;
+    printf("    t    progress  v_req  v_allow  v_act  m_refl   F_nasal/340  F_larynx/337  F_chest/1150  alpha  "
+           "state\n");
+    while (ig_plant_lockstep_cycle(&g_mon)) {
+        const ig_plant *p = &g_mon.plant;
+        const ig_monitor_outputs *o = ig_plant_lockstep_outputs(&g_mon);
+        sample s;
+        s.t = p->t_s;
+        s.v_req = p->motion.cart_speed_ref_m_s;
+        s.v_meas = ig_plant_point_speed(p, 0);
+        s.v_allowed = (double)o->point[0].v_allowed_m_s;
+        s.mass = (double)o->point[0].reflected_mass_kg;
+        s.f_nasal = (double)o->predicted_force_N[IG_REGION_NASAL];
+        s.f_larynx = (double)o->predicted_force_N[IG_REGION_LARYNX];
+        s.f_chest = (double)o->predicted_force_N[IG_REGION_CHEST];
+        /* the monitor reports an unbounded prediction (no direction known, or
+         * outside RUN) as a huge value: shown as ">99999" and not plotted */
+        s.f_nasal = s.f_nasal < 99999.0 ? s.f_nasal : 99999.0;
+        s.f_larynx = s.f_larynx < 99999.0 ? s.f_larynx : 99999.0;
+        s.f_chest = s.f_chest < 99999.0 ? s.f_chest : 99999.0;
+        s.alpha = (double)o->alpha;
+        s.state = (int)o->state;
+        if (g_n < MAX_SAMPLES) {
+            g_s[g_n++] = s;
+        }
+        if (k++ % 20u == 0u) {
+            if (pace > 0.0) {
+                sleep_until(t0, s.t * pace);
+            }
+            int pct = (int)(100.0 * s.t / g_scn.duration_s);
+            printf("%s%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %6.0f N     %6.0f N      %6.0f N    %5.3f  %s%s",
+                   tty ? "\r" : "", s.t, pct, s.v_req, s.v_allowed, s.v_meas, s.mass, s.f_nasal, s.f_larynx,
+                   s.f_chest, s.alpha, ig_monitor_state_name(o->state), tty ? "   " : "\n");
+            if (tty && k % 500u == 1u) {
+                printf("\n");
+            }
+            fflush(stdout);
+        }
+    }
+    printf("\n\nsummary\n");
+    print_contact("without the monitor:", &g_free.plant.contact);
+    print_contact("with the monitor:", &g_mon.plant.contact);
+    const ig_monitor_outputs *o = ig_plant_lockstep_outputs(&g_mon);
+    double amin = 1.0;
+    for (size_t i = 0; i < g_n; i++) {
+        if (g_s[i].state == (int)IG_MONITOR_RUN && g_s[i].alpha < amin) {
+            amin = g_s[i].alpha;
+        }
+    }
+    printf("  monitor: final state %s, fault %s, smallest alpha %.3f, model-uncertainty factor %.2f\n",
+           ig_monitor_state_name(o->state), ig_monitor_fault_name(o->fault), amin,
+           (double)g_mon.cfg.monitor.model_uncertainty_factor);
+    mkdir("build", 0777);
+    mkdir("build/demo", 0777);
+    if (write_svg(svg_path, IG_TOL_NASAL_FORCE_N, g_free.plant.contact.happened ? g_free.plant.contact.t_s : -1.0,
+                  g_mon.plant.contact.happened ? g_mon.plant.contact.t_s : -1.0) == 0) {
+        printf("  plot: %s\n", svg_path);
+    } else {
+        printf("  plot: cannot write %s\n", svg_path);
+    }
+    bool ok = g_mon.plant.contact.happened ? g_mon.plant.contact.within_tolerance : true;
+    return ok ? 0 : 1;
+}

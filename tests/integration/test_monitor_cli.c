@@ -1,0 +1,188 @@
+/* Integration test of `ig-sim limit` (issue 5, "Proof" d): the JSON output
+ * carries every decision of the step, its numbers agree with each other
+ * and with a monitor run in this process, and bad arguments exit 2 with a
+ * one-line message. Runs build/ig-sim from the repository root (as `make
+ * test` does). */
+#include "firmware/monitor/ig_monitor.h"
+#include "models/rbd/ig_robot.h"
+#include "tests/harness/ig_test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#define READY "0,-0.785398,0,-2.356194,0,1.570796,0.785398"
+
+static char g_buf[65536];
+
+/* Runs a shell command, captures stdout (and stderr when merge), returns the exit status. */
+static int run(const char *cmd, bool merge)
+{
+    char full[2048];
+    (void)snprintf(full, sizeof full, "%s %s", cmd, merge ? "2>&1" : "2>/dev/null");
+    FILE *f = popen(full, "r");
+    if (f == NULL) {
+        return -1;
+    }
+    size_t n = fread(g_buf, 1, sizeof g_buf - 1u, f);
+    g_buf[n] = '\0';
+    int st = pclose(f);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The number after "key": (first occurrence at or after from). */
+static double json_num(const char *from, const char *key)
+{
+    char pat[128];
+    (void)snprintf(pat, sizeof pat, "\"%s\": ", key);
+    const char *p = strstr(from, pat);
+    if (p == NULL) {
+        return NAN;
+    }
+    return strtod(p + strlen(pat), NULL);
+}
+
+static void test_json_has_every_decision(void)
+{
+    int rc = run("build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.8,0.8,0,-0.8,0,0.8,0 --json", false);
+    IG_CHECK_EQ_INT(rc, 0);
+    const char *keys[] = {"\"alpha\"", "\"limiting_point\"", "\"limiting_region\"", "\"reflected_mass_kg\"",
+                          "\"predicted_force_N\"", "\"v_allowed_m_s\"", "\"state\"", "\"fault\"", "\"stop_output\"",
+                          "\"dq_out_rad_s\"", "\"points\"", "\"impact_speed_m_s\"", "\"allowance_m_s\""};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        IG_CHECK_MSG(strstr(g_buf, keys[i]) != NULL, keys[i]);
+    }
+    IG_CHECK(strstr(g_buf, "\"state\": \"run\"") != NULL);
+    double alpha = json_num(g_buf, "alpha");
+    IG_CHECK(alpha > 0.0 && alpha < 1.0); /* this command is clamped */
+    IG_CHECK(strstr(g_buf, "\"limiting_region\": \"nasal\"") != NULL ||
+             strstr(g_buf, "\"limiting_region\": \"larynx\"") != NULL ||
+             strstr(g_buf, "\"limiting_region\": \"chest\"") != NULL);
+    /* the limiting point's impact speed sits at its allowed speed */
+    double v_allowed = json_num(g_buf, "v_allowed_m_s");
+    double v_imp = json_num(g_buf, "impact_speed_m_s");
+    IG_CHECK_LE(v_imp, v_allowed);
+    IG_CHECK_GE(v_imp, v_allowed * 0.995);
+    /* dq_out = alpha * dq_cmd */
+    const char *o = strstr(g_buf, "\"dq_out_rad_s\": [");
+    IG_CHECK(o != NULL);
+    if (o != NULL) {
+        double d0 = strtod(o + strlen("\"dq_out_rad_s\": ["), NULL);
+        IG_CHECK_NEAR(d0, alpha * 0.8, 1e-6);
+    }
+}
+
+/* The same decision computed in this process: run the monitor the way the
+ * command documents (start-up at standstill, then one step). */
+static void test_matches_an_in_process_monitor(void)
+{
+    int rc = run("build/ig-sim limit --robot ur5e --q 0.3,-1.2,1.1,-1.5,-1.57,0 --dq-cmd 0.5,-0.6,0.7,0.2,0.3,0 --json",
+                 false);
+    IG_CHECK_EQ_INT(rc, 0);
+    double alpha_cli = json_num(g_buf, "alpha");
+    static ig_monitor_config cfg;
+    static ig_monitor_state st;
+    static ig_monitor_inputs in;
+    static ig_monitor_outputs out;
+    const ig_robot_desc *d = ig_robot_find("ur5e");
+    ig_monitor_config_default(&cfg, d);
+    IG_CHECK_EQ_INT(ig_monitor_init(&st, &cfg), IG_OK);
+    const float q[6] = {0.3f, -1.2f, 1.1f, -1.5f, -1.57f, 0.0f};
+    const float c[6] = {0.5f, -0.6f, 0.7f, 0.2f, 0.3f, 0.0f};
+    ig_monitor_inputs_clear(&in);
+    for (int k = 0; k <= (int)cfg.startup_cycles + 1; k++) {
+        bool last = (k == (int)cfg.startup_cycles + 1);
+        for (int j = 0; j < 6; j++) {
+            in.q_rad[j] = q[j];
+            in.dq_rad_s[j] = 0.0f;
+            in.meas_age_cycles[j] = 0u;
+            in.dq_cmd_rad_s[j] = last ? c[j] : 0.0f;
+            in.cmd_age_cycles[j] = 0u;
+        }
+        ig_monitor_step(&st, &in, &out);
+    }
+    IG_CHECK_EQ_INT(out.state, IG_MONITOR_RUN);
+    IG_CHECK_NEAR(alpha_cli, out.alpha, 1e-7);
+}
+
+static void test_payload_lowers_alpha(void)
+{
+    IG_CHECK_EQ_INT(run("build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.5,0.5,0,-0.5,0,0.5,0 --json", false), 0);
+    double a0 = json_num(g_buf, "alpha");
+    IG_CHECK_EQ_INT(
+        run("build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.5,0.5,0,-0.5,0,0.5,0 --payload 2.5 --json", false),
+        0);
+    double a1 = json_num(g_buf, "alpha");
+    IG_CHECK(strstr(g_buf, "\"payload_mass_kg\": 2.5") != NULL);
+    IG_CHECK_LE(a1, a0);
+    IG_CHECK_LT(a1, 1.0);
+}
+
+static void test_text_output(void)
+{
+    IG_CHECK_EQ_INT(run("build/ig-sim limit --robot iiwa14 --q 0,0.5,0,-1,0,0.8,0 --dq-cmd 0.3,0.3,0,0.3,0,0.3,0", false), 0);
+    IG_CHECK(strstr(g_buf, "alpha") != NULL);
+    IG_CHECK(strstr(g_buf, "limiting point") != NULL);
+    IG_CHECK(strstr(g_buf, "state run") != NULL);
+    IG_CHECK_EQ_INT(run("build/ig-sim limit --help", false), 0);
+    IG_CHECK(strstr(g_buf, "usage") != NULL);
+}
+
+static void test_bad_arguments_exit_2(void)
+{
+    const char *bad[] = {
+        "build/ig-sim limit",
+        "build/ig-sim limit --robot nosuch --q 0 --dq-cmd 0",
+        "build/ig-sim limit --robot panda --q 0,0,0 --dq-cmd 0,0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q " READY,
+        "build/ig-sim limit --robot panda --q 0,x,0,-2,0,1.5,0 --dq-cmd 0,0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q 0,-0.8,0,-2.3,0,1.5,0, --dq-cmd 0,0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q 9,-0.8,0,-2.3,0,1.5,0 --dq-cmd 0,0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 99,0,0,0,0,0,0",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0,0 --payload -1",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0,0 --payload 50",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0,0 --payload abc",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0,0 --basis foo",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0,0,0,0,0,0,0 --bogus",
+        "build/ig-sim limit --robot panda --q " READY " --dq-cmd nan,0,0,0,0,0,0",
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        int rc = run(bad[i], true);
+        if (!IG_CHECK_EQ_INT(rc, 2)) {
+            printf("  command: %s\n", bad[i]);
+        }
+        /* one line naming what was wrong */
+        IG_CHECK(strstr(g_buf, "ig-sim limit:") != NULL);
+        IG_CHECK(strchr(g_buf, '\n') == strrchr(g_buf, '\n'));
+    }
+}
+
+static void test_bases(void)
+{
+    double a[3];
+    const char *b[3] = {"map", "iso", "min"};
+    for (int i = 0; i < 3; i++) {
+        char cmd[512];
+        (void)snprintf(cmd, sizeof cmd,
+                       "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.3,0.3,0,-0.3,0,0.3,0 --basis %s --json",
+                       b[i]);
+        IG_CHECK_EQ_INT(run(cmd, false), 0);
+        a[i] = json_num(g_buf, "alpha");
+    }
+    IG_CHECK_LE(a[2], fmin(a[0], a[1]) + 1e-7);
+}
+
+int main(int argc, char **argv)
+{
+    ig_test_init(argc, argv);
+    IG_RUN(test_json_has_every_decision);
+    IG_RUN(test_matches_an_in_process_monitor);
+    IG_RUN(test_payload_lowers_alpha);
+    IG_RUN(test_text_output);
+    IG_RUN(test_bad_arguments_exit_2);
+    IG_RUN(test_bases);
+    return ig_test_finish();
+}
