@@ -55,9 +55,17 @@ IG_SIM_SRCS   :=   # ig-sim subcommands (host_sim/ig_sim)
 HOST_PROGS    :=   # extra host programs (each module adds its own rules)
 TEST_SCRIPTS  :=   # suites that are scripts; each ends with "N passed, N failed"
 FIRMWARE_TARGETS :=  # files `make firmware` builds
+MCU_GATE_SRCS :=   # MCU-only firmware sources (not in libig), also gated by make check
 BENCH_CMDS    :=   # shell commands printing "bench: NAME VALUE UNIT" lines
 FUZZ_TARGETS  :=   # names NAME of tests/fuzz/fuzz_NAME.c (corpus in tests/fuzz/corpus/NAME)
 FUZZ_EXTRA_SRCS :=
+
+# host_program NAME, SOURCES: build/NAME from SOURCES + libs (host variant)
+define host_program
+build/$(1): $(2:%.c=build/host/obj/%.o) build/host/lib/libig_tables.a build/host/lib/libig.a
+	@mkdir -p $$(@D)
+	$$(CC) -o $$@ $$(filter %.o,$$^) build/host/lib/libig_tables.a build/host/lib/libig.a build/host/lib/libig_tables.a build/host/lib/libig.a $$(HOST_LDLIBS) -lpthread
+endef
 
 include $(sort $(wildcard */module.mk */*/module.mk))
 
@@ -98,12 +106,6 @@ LIBS_host := build/host/lib/libig_tables.a build/host/lib/libig.a
 LIBS_asan := build/asan/lib/libig_tables.a build/asan/lib/libig.a
 LIBS_fuzz := build/fuzz/lib/libig_tables.a build/fuzz/lib/libig.a
 
-# host_program NAME, SOURCES: build/NAME from SOURCES + libs (host variant)
-define host_program
-build/$(1): $(2:%.c=build/host/obj/%.o) $$(LIBS_host)
-	@mkdir -p $$(@D)
-	$$(CC) -o $$@ $$(filter %.o,$$^) $$(LIBS_host) $$(LIBS_host) $$(HOST_LDLIBS) -lpthread
-endef
 
 # ---- ig-sim -------------------------------------------------------------
 IG_SIM_SRCS += host_sim/ig_sim/main.c
@@ -146,10 +148,10 @@ deps:
 test: deps
 	@$(MAKE) --no-print-directory -j2 all host-tests asan-tests fuzz-bins gate-objs firmware-if-any
 	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" TEST_SCRIPTS="$(TEST_SCRIPTS)" \
-	 FUZZ_TARGETS="$(FUZZ_TARGETS)" tests/run_all.sh
+	 FUZZ_TARGETS="$(FUZZ_TARGETS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" tests/run_all.sh
 
 check: gate-objs
-	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" scripts/check_gates.sh
+	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" scripts/check_gates.sh
 
 bench: all
 	@set -e; $(foreach c,$(BENCH_CMDS),$(c);)
@@ -173,11 +175,13 @@ clean:
 
 -include $(shell find build -name '*.d' 2>/dev/null)
 
-.PHONY: print-fs-only print-fs-real
+.PHONY: print-fs-only print-fs-real print-mcu-gate
 print-fs-only:
 	@echo $(FS_ALL)
 print-fs-real:
 	@echo $(FS_REAL_SRCS)
+print-mcu-gate:
+	@echo $(MCU_GATE_SRCS)
 
 # keep intermediate objects (no rebuild of the harness on every run)
 .SECONDARY:

@@ -283,6 +283,11 @@ typedef struct {
      * is non-increasing in mass, so this errs low). */
     float grid_mass_kg[IG_MONITOR_MASS_GRID];
     float grid_v_allowed_m_s[IG_REGION_COUNT][IG_CONTACT_COUNT][IG_MONITOR_MASS_GRID];
+    /* the same reduced over the guarded contact cases (MAP basis): the
+     * lowest allowed speed and the contact case giving it, per grid mass,
+     * plus one last entry for a mass beyond the grid (0 m/s, stop) */
+    float grid_v_min_m_s[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
+    uint8_t grid_binding_contact[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
     bool initialised;
     ig_rbd_model_f model;
     ig_rbd_state_f rbd;
@@ -336,7 +341,8 @@ ig_status ig_monitor_init(ig_monitor_state *s, const ig_monitor_config *cfg);
 ig_monitor_fault ig_monitor_config_check(const ig_monitor_config *cfg);
 
 /* One cycle. in and out must not be NULL (a NULL in is treated as the loss
- * of all data: category 0). Fixed cost. Always writes the whole of *out. */
+ * of all data: category 0). Fixed cost. Always writes every field of *out
+ * (fields of points beyond the robot's count as zeros). */
 void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monitor_outputs *out);
 
 /* Inputs with every value missing (ages IG_MONITOR_AGE_NEVER, zeros). */

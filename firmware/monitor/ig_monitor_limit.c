@@ -175,17 +175,62 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
             }
         }
     }
+    /* reduced over the guarded contact cases, exactly as allowed_speed_at
+     * reduces them per query (first guarded case with the strictly lowest
+     * speed binds); the extra last entry is a mass beyond the grid: 0 m/s,
+     * bound by the first guarded case */
+    uint8_t first_guarded = 0u;
+    for (uint32_t ci = (uint32_t)IG_CONTACT_COUNT; ci > 0u; ci--) {
+        if (cfg->contact_guarded[ci - 1u]) {
+            first_guarded = (uint8_t)(ci - 1u);
+        }
+    }
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        for (uint32_t i = 0u; i < IG_MONITOR_MASS_GRID; i++) {
+            float v = IG_MONITOR_V_UNLIMITED_M_S;
+            uint8_t bind = 0u;
+            for (uint32_t ci = 0u; ci < (uint32_t)IG_CONTACT_COUNT; ci++) {
+                const float vc = s->grid_v_allowed_m_s[r][ci][i];
+                if (cfg->contact_guarded[ci] && (vc < v)) {
+                    v = vc;
+                    bind = (uint8_t)ci;
+                }
+            }
+            s->grid_v_min_m_s[r][i] = ig_isfinite_f(v) ? ig_fmax_f(v, 0.0f) : 0.0f;
+            s->grid_binding_contact[r][i] = bind;
+        }
+        s->grid_v_min_m_s[r][IG_MONITOR_MASS_GRID] = 0.0f;
+        s->grid_binding_contact[r][IG_MONITOR_MASS_GRID] = first_guarded;
+    }
 }
 
-/* Index of the first grid mass at or above the query: a fixed scan (no
- * data-dependent count); IG_MONITOR_MASS_GRID when beyond the grid. */
+/* Steps of the bisection below: 2^7 = 128 >= IG_MONITOR_MASS_GRID + 1
+ * possible answers. */
+#define MASS_INDEX_STEPS 7u
+#if (1u << MASS_INDEX_STEPS) < (IG_MONITOR_MASS_GRID + 1u)
+#error "MASS_INDEX_STEPS too small for the mass grid"
+#endif
+
+/* Index of the first grid mass at or above the query (= the number of grid
+ * masses below it; the grid is non-decreasing by construction):
+ * IG_MONITOR_MASS_GRID when beyond the grid, 0 for NaN. A bisection of a
+ * fixed MASS_INDEX_STEPS steps (no data-dependent count); the steps after
+ * lo == hi change nothing. */
 static uint32_t mass_index(const ig_monitor_state *s, float mass_kg)
 {
-    uint32_t idx = 0u;
-    for (uint32_t i = 0u; i < IG_MONITOR_MASS_GRID; i++) {
-        idx += (s->grid_mass_kg[i] < mass_kg) ? 1u : 0u;
+    uint32_t lo = 0u;
+    uint32_t hi = IG_MONITOR_MASS_GRID;
+    for (uint32_t step = 0u; step < MASS_INDEX_STEPS; step++) {
+        if (lo < hi) {
+            const uint32_t mid = (lo + hi) / 2u;
+            if (s->grid_mass_kg[mid] < mass_kg) {
+                lo = mid + 1u;
+            } else {
+                hi = mid;
+            }
+        }
     }
-    return idx;
+    return lo;
 }
 
 static float allowed_speed_at(const ig_monitor_state *s, ig_region r, float mass_kg, uint32_t idx,
@@ -194,7 +239,16 @@ static float allowed_speed_at(const ig_monitor_state *s, ig_region r, float mass
     const ig_monitor_config *cfg = &s->cfg;
     const bool use_map = (cfg->basis != IG_MONITOR_BASIS_ISO) && (cfg->map != NULL);
     const bool use_iso = cfg->basis != IG_MONITOR_BASIS_MAP;
-    const bool mass_ok = ig_isfinite_f(mass_kg) && (mass_kg > 0.0f) && (idx < IG_MONITOR_MASS_GRID);
+    const bool mass_ok = (mass_kg > 0.0f) && (idx < IG_MONITOR_MASS_GRID); /* false for NaN */
+    if (use_map && !use_iso) {
+        /* MAP: the reduction over the contact cases was done at init
+         * (grid_v_min_m_s: the same comparisons in the same order) */
+        const uint32_t e = mass_ok ? idx : IG_MONITOR_MASS_GRID;
+        if (binding_contact != NULL) {
+            *binding_contact = s->grid_binding_contact[r][e];
+        }
+        return s->grid_v_min_m_s[r][e];
+    }
     float v = IG_MONITOR_V_UNLIMITED_M_S;
     uint8_t bind = 0u;
     for (uint32_t ci = 0u; ci < (uint32_t)IG_CONTACT_COUNT; ci++) {

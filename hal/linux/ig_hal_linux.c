@@ -217,6 +217,9 @@ static ig_status lx_can_send(void *ctx, const ig_can_frame *f)
     const size_t n = fd ? CANFD_MTU : CAN_MTU;
     const ssize_t w = write(lx->fd, &cf, n);
     if (w == (ssize_t)n) {
+        if (lx->status.state == IG_HAL_BUS_STOPPED) {
+            lx->status.state = IG_HAL_BUS_ACTIVE; /* the interface is up again */
+        }
         return IG_OK;
     }
     if ((w < 0) && ((errno == ENOBUFS) || (errno == EAGAIN))) {

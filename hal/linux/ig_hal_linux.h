@@ -13,7 +13,9 @@
  *  - SO_RXQ_OVFL: the kernel's count of frames dropped because the socket
  *    queue was full is reported as rx_overflows.
  *  - send: ENOBUFS/EAGAIN (the qdisc or driver queue is full) -> IG_E_FULL;
- *    ENETDOWN/ENODEV -> IG_E_IO and the state becomes STOPPED.
+ *    ENETDOWN/ENODEV -> IG_E_IO and the state becomes STOPPED (back to
+ *    ACTIVE on the next successful send; the application's bus-off latch
+ *    still needs a fault reset).
  * Time: CLOCK_MONOTONIC; tick_wait sleeps with clock_nanosleep(TIMER_ABSTIME)
  * on deadlines start + k*period (no drift), retrying on EINTR, and counts
  * overruns as described in hal/ig_hal.h.

@@ -16,13 +16,19 @@
 
 #include <stdint.h>
 
-extern uint32_t ig_ld_data_load[];  /* .data image in flash */
-extern uint32_t ig_ld_data_start[]; /* .data in RAM */
-extern uint32_t ig_ld_data_end[];
-extern uint32_t ig_ld_bss_start[];
-extern uint32_t ig_ld_bss_end[];
-extern uint32_t ig_ld_stack_top[];    /* initial MSP (vector 0) */
-extern uint32_t ig_ld_stack_bottom[]; /* lowest address of the stack region */
+/* The linker defines these as addresses, not as C objects: only their
+ * addresses are used (&ig_ld_...), converted to integers for the arithmetic
+ * (ig_crt0.c), never their values. Declared as single words rather than
+ * arrays of unknown size: the size is not known to C (MISRA C:2012 rule 8.11),
+ * and subtracting addresses of two distinct objects as pointers would be
+ * undefined (C99 6.5.6p9). */
+extern uint32_t ig_ld_data_load;  /* .data image in flash */
+extern uint32_t ig_ld_data_start; /* .data in RAM */
+extern uint32_t ig_ld_data_end;
+extern uint32_t ig_ld_bss_start;
+extern uint32_t ig_ld_bss_end;
+extern uint32_t ig_ld_stack_top;    /* initial MSP (vector 0) */
+extern uint32_t ig_ld_stack_bottom; /* lowest address of the stack region */
 
 void ig_crt0_init(void);
 

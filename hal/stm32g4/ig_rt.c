@@ -8,23 +8,25 @@
  * obviously correct; the monitor copies a few hundred bytes per cycle.
  *
  * This file is compiled with -fno-tree-loop-distribute-patterns (see
- * hal/stm32g4/module.mk) so GCC does not turn these loops back into calls to
- * themselves. It is not part of libig (the host has its own libc), and is not
- * in FS_SRCS, so the gates of scripts/check_gates.sh do not see it; the
- * firmware checks (scripts in hal/stm32g4/) inspect the linked image instead.
- * The names are the C standard's, hence no ig_ prefix. */
+ * tests/target/module.mk) so GCC does not turn these loops back into calls to
+ * themselves. It is not part of libig (the host has its own libc); it is in
+ * MCU_GATE_SRCS, so `make check` runs cppcheck MISRA and clang-tidy over it,
+ * and the firmware checks (scripts in hal/stm32g4/) inspect the linked image.
+ * The names and signatures are the C standard's (C99 7.21), hence no ig_
+ * prefix; the MISRA deviations this forces (21.2, 8.14, 11.5) are justified
+ * at each line and listed in docs/misra.md. */
 #include <stddef.h>
 #include <stdint.h>
 
-void *memcpy(void *restrict dst, const void *restrict src, size_t n);
-void *memmove(void *dst, const void *src, size_t n);
-void *memset(void *dst, int c, size_t n);
-int memcmp(const void *a, const void *b, size_t n);
+void *memcpy(void *restrict dst, const void *restrict src, size_t n); // cppcheck-suppress [misra-c2012-8.14, misra-c2012-21.2] ; the C standard's memcpy, which GCC requires of a freestanding image, with its standard signature
+void *memmove(void *dst, const void *src, size_t n); // cppcheck-suppress misra-c2012-21.2 ; the C standard's memmove, which GCC requires of a freestanding image
+void *memset(void *dst, int c, size_t n); // cppcheck-suppress misra-c2012-21.2 ; the C standard's memset, which GCC requires of a freestanding image
+int memcmp(const void *a, const void *b, size_t n); // cppcheck-suppress misra-c2012-21.2 ; the C standard's memcmp, which GCC requires of a freestanding image
 
-void *memcpy(void *restrict dst, const void *restrict src, size_t n)
+void *memcpy(void *restrict dst, const void *restrict src, size_t n) // cppcheck-suppress misra-c2012-8.14 ; memcpy's standard signature (see its declaration)
 {
-    uint8_t *d = (uint8_t *)dst;
-    const uint8_t *s = (const uint8_t *)src;
+    uint8_t *d = (uint8_t *)dst; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the copy is bytewise
+    const uint8_t *s = (const uint8_t *)src; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the copy is bytewise
     for (size_t i = 0u; i < n; i++) {
         d[i] = s[i];
     }
@@ -33,9 +35,12 @@ void *memcpy(void *restrict dst, const void *restrict src, size_t n)
 
 void *memmove(void *dst, const void *src, size_t n)
 {
-    uint8_t *d = (uint8_t *)dst;
-    const uint8_t *s = (const uint8_t *)src;
-    if ((uintptr_t)d < (uintptr_t)s) {
+    uint8_t *d = (uint8_t *)dst; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the copy is bytewise
+    const uint8_t *s = (const uint8_t *)src; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the copy is bytewise
+    /* the copy direction depends on which buffer lies lower; < on pointers
+     * into different objects is undefined (rule 18.3), on their integer
+     * values it is not */
+    if ((uintptr_t)d < (uintptr_t)s) { // cppcheck-suppress misra-c2012-11.4 ; see the comment above
         for (size_t i = 0u; i < n; i++) {
             d[i] = s[i];
         }
@@ -49,7 +54,7 @@ void *memmove(void *dst, const void *src, size_t n)
 
 void *memset(void *dst, int c, size_t n)
 {
-    uint8_t *d = (uint8_t *)dst;
+    uint8_t *d = (uint8_t *)dst; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the fill is bytewise
     for (size_t i = 0u; i < n; i++) {
         d[i] = (uint8_t)c;
     }
@@ -58,13 +63,11 @@ void *memset(void *dst, int c, size_t n)
 
 int memcmp(const void *a, const void *b, size_t n)
 {
-    const uint8_t *x = (const uint8_t *)a;
-    const uint8_t *y = (const uint8_t *)b;
+    const uint8_t *x = (const uint8_t *)a; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the comparison is bytewise
+    const uint8_t *y = (const uint8_t *)b; // cppcheck-suppress misra-c2012-11.5 ; the standard signature takes void *; the comparison is bytewise
     int r = 0;
     for (size_t i = 0u; (i < n) && (r == 0); i++) {
         r = (int)x[i] - (int)y[i];
     }
     return r;
 }
-
-

@@ -6,7 +6,9 @@
 
 #include <stddef.h>
 
-#define REG(addr) (*(volatile uint32_t *)(addr))
+/* Every register below is reached through reg_at(), the one place where a
+ * fixed address becomes a pointer (MISRA C:2012 rule 11.4, justified there). */
+#define REG(addr) (*reg_at(addr))
 
 /* RCC (RM0440 "RCC registers"), base 0x4002 1000 */
 #define RCC_CR REG(0x40021000u)
@@ -15,20 +17,20 @@
 #define RCC_AHB2ENR REG(0x4002104Cu)
 #define RCC_APB1ENR1 REG(0x40021058u)
 #define RCC_CCIPR REG(0x40021088u)
-#define RCC_CR_HSEON (1u << 16)
-#define RCC_CR_HSERDY (1u << 17)
-#define RCC_CR_PLLON (1u << 24)
-#define RCC_CR_PLLRDY (1u << 25)
-#define RCC_APB1ENR1_TIM2EN (1u << 0)
-#define RCC_APB1ENR1_FDCANEN (1u << 25)
-#define RCC_APB1ENR1_PWREN (1u << 28)
+#define RCC_CR_HSEON ((uint32_t)1u << 16)
+#define RCC_CR_HSERDY ((uint32_t)1u << 17)
+#define RCC_CR_PLLON ((uint32_t)1u << 24)
+#define RCC_CR_PLLRDY ((uint32_t)1u << 25)
+#define RCC_APB1ENR1_TIM2EN ((uint32_t)1u << 0)
+#define RCC_APB1ENR1_FDCANEN ((uint32_t)1u << 25)
+#define RCC_APB1ENR1_PWREN ((uint32_t)1u << 28)
 /* PWR_CR5.R1MODE (bit 8) = 0: range 1 boost mode, needed above 150 MHz */
 #define PWR_CR5 REG(0x40007080u)
-#define PWR_CR5_R1MODE (1u << 8)
+#define PWR_CR5_R1MODE ((uint32_t)1u << 8)
 /* FLASH_ACR: LATENCY 3:0, PRFTEN 8, ICEN 9, DCEN 10; 4 wait states for
  * HCLK <= 170 MHz in range 1 boost mode */
 #define FLASH_ACR REG(0x40022000u)
-#define FLASH_ACR_SETTING (4u | (1u << 8) | (1u << 9) | (1u << 10))
+#define FLASH_ACR_SETTING (4u | ((uint32_t)1u << 8) | ((uint32_t)1u << 9) | ((uint32_t)1u << 10))
 /* GPIO ports A and B (RM0440 "GPIO registers") */
 #define GPIOA_BASE 0x48000000u
 #define GPIOB_BASE 0x48000400u
@@ -60,9 +62,20 @@
 
 #define READY_POLLS 1000000u
 
+static volatile uint32_t *reg_at(uint32_t addr)
+{
+    return (volatile uint32_t *)addr; // cppcheck-suppress misra-c2012-11.4 ; a peripheral register at its fixed address (RM0440, ARMv7-M ARM): the only way C reaches memory-mapped hardware
+}
+
+/* The HAL hands each backend its own context as void * (hal/ig_hal.h). */
+static ig_stm32g4_board *board_of(void *ctx)
+{
+    return (ig_stm32g4_board *)ctx; // cppcheck-suppress misra-c2012-11.5 ; the HAL's context pointer (hal/ig_hal.h) is this backend's board, set by ig_stm32g4_board_init
+}
+
 static ig_stm32g4_board *isr_board;
 
-static bool wait_bits(volatile uint32_t *reg, uint32_t mask, uint32_t want)
+static bool wait_bits(const volatile uint32_t *reg, uint32_t mask, uint32_t want)
 {
     for (uint32_t i = 0u; i < READY_POLLS; i++) {
         if ((*reg & mask) == want) {
@@ -75,15 +88,15 @@ static bool wait_bits(volatile uint32_t *reg, uint32_t mask, uint32_t want)
 /* ---- stop output: HIGH = run, LOW = stop ----------------------------------- */
 static void stop_pin_assert(void)
 {
-    GPIO_BSRR(GPIOB_BASE) = 1u << (16u + STOP_PIN); /* BR0: drive low */
+    GPIO_BSRR(GPIOB_BASE) = (uint32_t)1u << (16u + STOP_PIN); /* BR0: drive low */
 }
 
 static void stop_pin_init(void)
 {
     stop_pin_assert(); /* the output latch says "stop" before the pin drives */
     uint32_t m = GPIO_MODER(GPIOB_BASE);
-    m &= ~(3u << (2u * STOP_PIN));
-    m |= 1u << (2u * STOP_PIN); /* 01: general-purpose output, push-pull */
+    m &= ~((uint32_t)3u << (2u * STOP_PIN));
+    m |= (uint32_t)1u << (2u * STOP_PIN); /* 01: general-purpose output, push-pull */
     GPIO_MODER(GPIOB_BASE) = m;
 }
 
@@ -102,14 +115,14 @@ static ig_status clocks_init(void)
     }
     /* PLLSRC = HSE (3), PLLM = 6 (field 5 at 7:4): 4 MHz; PLLN = 85 (14:8):
      * VCO 340 MHz; PLLR = 2 (26:25 = 0), PLLREN (24): 170 MHz */
-    RCC_PLLCFGR = 3u | ((6u - 1u) << 4) | (85u << 8) | (1u << 24);
+    RCC_PLLCFGR = 3u | (((uint32_t)6u - 1u) << 4) | ((uint32_t)85u << 8) | ((uint32_t)1u << 24);
     RCC_CR |= RCC_CR_PLLON;
     if (!wait_bits(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
         return IG_E_TIMEOUT;
     }
     /* above 80 MHz: switch with AHB /2 first, keep it >= 1 us, then /1
      * (RM0440 RCC, "clock source frequency versus voltage scaling") */
-    RCC_CFGR = (RCC_CFGR & ~0xF3u) | (8u << 4) | 3u; /* HPRE = /2, SW = PLL */
+    RCC_CFGR = (RCC_CFGR & ~0xF3u) | ((uint32_t)8u << 4) | 3u; /* HPRE = /2, SW = PLL */
     if (!wait_bits(&RCC_CFGR, 0xCu, 0xCu)) {
         return IG_E_TIMEOUT;
     }
@@ -118,8 +131,8 @@ static ig_status clocks_init(void)
     }
     RCC_CFGR &= ~0xF0u; /* HPRE = /1 */
     /* FDCAN kernel clock = PCLK1 (CCIPR.FDCANSEL 25:24 = 10) */
-    RCC_CCIPR = (RCC_CCIPR & ~(3u << 24)) | (2u << 24);
-    RCC_AHB2ENR |= (1u << 0) | (1u << 1); /* GPIOA, GPIOB */
+    RCC_CCIPR = (RCC_CCIPR & ~((uint32_t)3u << 24)) | ((uint32_t)2u << 24);
+    RCC_AHB2ENR |= ((uint32_t)1u << 0) | ((uint32_t)1u << 1); /* GPIOA, GPIOB */
     RCC_APB1ENR1 |= RCC_APB1ENR1_TIM2EN | RCC_APB1ENR1_FDCANEN;
     (void)RCC_APB1ENR1; /* read back: the clock is on before the first access */
     return IG_OK;
@@ -129,14 +142,14 @@ static void can_pins_init(void)
 {
     /* PA11 = FDCAN1_RX, PA12 = FDCAN1_TX, AF9; MODER 10 = alternate */
     uint32_t m = GPIO_MODER(GPIOA_BASE);
-    m &= ~((3u << 22) | (3u << 24));
-    m |= (2u << 22) | (2u << 24);
+    m &= ~(((uint32_t)3u << 22) | ((uint32_t)3u << 24));
+    m |= ((uint32_t)2u << 22) | ((uint32_t)2u << 24);
     uint32_t af = GPIO_AFRH(GPIOA_BASE);
-    af &= ~((0xFu << 12) | (0xFu << 16));
-    af |= (9u << 12) | (9u << 16);
+    af &= ~(((uint32_t)0xFu << 12) | ((uint32_t)0xFu << 16));
+    af |= ((uint32_t)9u << 12) | ((uint32_t)9u << 16);
     GPIO_AFRH(GPIOA_BASE) = af;
-    GPIO_OSPEEDR(GPIOA_BASE) |= (2u << 24);
-    GPIO_PUPDR(GPIOA_BASE) = (GPIO_PUPDR(GPIOA_BASE) & ~(3u << 22)) | (1u << 22); /* RX pull-up: recessive */
+    GPIO_OSPEEDR(GPIOA_BASE) |= ((uint32_t)2u << 24);
+    GPIO_PUPDR(GPIOA_BASE) = (GPIO_PUPDR(GPIOA_BASE) & ~((uint32_t)3u << 22)) | ((uint32_t)1u << 22); /* RX pull-up: recessive */
     GPIO_MODER(GPIOA_BASE) = m;
 }
 
@@ -165,8 +178,9 @@ static void irq_lock(void *ctx)
 }
 static void irq_unlock(void *ctx)
 {
+    uint32_t p = saved_primask;
     (void)ctx;
-    __asm__ volatile("msr primask, %0" ::"r"(saved_primask) : "memory");
+    __asm__ volatile("msr primask, %0" ::"r"(p) : "memory");
 }
 
 void ig_stm32g4_fdcan1_it0_handler(void);
@@ -183,7 +197,7 @@ ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_
         return IG_E_ARG;
     }
     /* the stop output first: clocks for GPIOB, then drive "stop" */
-    RCC_AHB2ENR |= (1u << 1);
+    RCC_AHB2ENR |= ((uint32_t)1u << 1);
     (void)RCC_AHB2ENR;
     stop_pin_init();
     ig_status st = clocks_init();
@@ -198,7 +212,7 @@ ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_
     b->can.hook_ctx = b;
     b->can.stamp_us = tim2_stamp;
     b->can.stamp_ctx = b;
-    st = ig_fdcan_init(&b->can, (ig_fdcan_regs *)IG_FDCAN1_REGS_ADDR, (ig_fdcan_msgram *)IG_FDCAN1_MSGRAM_ADDR,
+    st = ig_fdcan_init(&b->can, (ig_fdcan_regs *)IG_FDCAN1_REGS_ADDR, (ig_fdcan_msgram *)IG_FDCAN1_MSGRAM_ADDR, // cppcheck-suppress misra-c2012-11.4 ; the FDCAN1 register block and message RAM at their fixed addresses (RM0440 memory map)
                        can_cfg);
     if (st != IG_OK) {
         return st;
@@ -209,7 +223,7 @@ ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_
     b->high_us = 0u;
     b->watchdog_started = false;
     isr_board = b;
-    NVIC_ISER0 = 1u << FDCAN1_IT0_IRQN;
+    NVIC_ISER0 = (uint32_t)1u << FDCAN1_IT0_IRQN;
     hal->ops = &ig_stm32g4_hal_ops;
     hal->ctx = b;
     return IG_OK;
@@ -225,7 +239,7 @@ ig_status ig_stm32g4_iwdg_divider(uint32_t timeout_ms, uint32_t *pr, uint32_t *r
      * shortest timeout, so size RLR for it: the watchdog never fires before
      * timeout_ms; at the slowest LSI it fires after up to 34/29.5 = 1.15x */
     for (uint32_t p = 0u; p <= 6u; p++) {
-        uint64_t div = 4ull << p;
+        uint64_t div = 4ULL << p;
         uint64_t ticks = (((uint64_t)timeout_ms * IG_BOARD_LSI_HZ_MAX) + ((1000u * div) - 1u)) / (1000u * div);
         if ((ticks >= 1u) && (ticks <= 4096u)) {
             *pr = p;
@@ -239,10 +253,10 @@ ig_status ig_stm32g4_iwdg_divider(uint32_t timeout_ms, uint32_t *pr, uint32_t *r
 /* ---- HAL operations ------------------------------------------------------------- */
 static uint64_t op_now_us(void *ctx)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     uint32_t cnt = TIM2_CNT;
     if (cnt < b->last_cnt) {
-        b->high_us += 0x100000000ull; /* wrapped (every 71.6 min; now_us runs every cycle) */
+        b->high_us += 0x100000000ULL; /* wrapped (every 71.6 min; now_us runs every cycle) */
     }
     b->last_cnt = cnt;
     return b->high_us + cnt;
@@ -250,12 +264,12 @@ static uint64_t op_now_us(void *ctx)
 
 static ig_status op_can_send(void *ctx, const ig_can_frame *f)
 {
-    return ig_fdcan_send(&((ig_stm32g4_board *)ctx)->can, f);
+    return ig_fdcan_send(&board_of(ctx)->can, f);
 }
 
 static ig_status op_can_receive(void *ctx, ig_can_frame *f)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     ig_status st = ig_fdcan_receive(&b->can, f);
     if (st == IG_OK) {
         /* the driver stamped the raw 32-bit TIM2 count; age it against now */
@@ -268,17 +282,17 @@ static ig_status op_can_receive(void *ctx, ig_can_frame *f)
 
 static ig_status op_can_set_filters(void *ctx, const ig_hal_can_filter *filters, uint8_t n)
 {
-    return ig_fdcan_set_filters(&((ig_stm32g4_board *)ctx)->can, filters, n);
+    return ig_fdcan_set_filters(&board_of(ctx)->can, filters, n);
 }
 
 static ig_status op_can_get_status(void *ctx, ig_hal_can_status *s)
 {
-    return ig_fdcan_get_status(&((ig_stm32g4_board *)ctx)->can, s);
+    return ig_fdcan_get_status(&board_of(ctx)->can, s);
 }
 
 static ig_status op_tick_start(void *ctx, uint32_t period_us)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     if (period_us == 0u) {
         return IG_E_ARG;
     }
@@ -290,7 +304,7 @@ static ig_status op_tick_start(void *ctx, uint32_t period_us)
 
 static ig_status op_tick_wait(void *ctx, ig_hal_tick *t)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     if ((!b->tick_started) || (t == NULL)) {
         return IG_E_ARG;
     }
@@ -317,7 +331,7 @@ static ig_status op_tick_wait(void *ctx, ig_hal_tick *t)
 
 static ig_status op_watchdog_start(void *ctx, uint32_t timeout_ms)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     uint32_t pr;
     uint32_t rlr;
     ig_status st = ig_stm32g4_iwdg_divider(timeout_ms, &pr, &rlr);
@@ -338,7 +352,7 @@ static ig_status op_watchdog_start(void *ctx, uint32_t timeout_ms)
 
 static ig_status op_watchdog_kick(void *ctx)
 {
-    ig_stm32g4_board *b = (ig_stm32g4_board *)ctx;
+    ig_stm32g4_board *b = board_of(ctx);
     if (!b->watchdog_started) {
         return IG_E_ARG;
     }
@@ -352,7 +366,7 @@ static ig_status op_stop_output_set(void *ctx, bool asserted)
     if (asserted) {
         stop_pin_assert();
     } else {
-        GPIO_BSRR(GPIOB_BASE) = 1u << STOP_PIN; /* BS0: drive high = run */
+        GPIO_BSRR(GPIOB_BASE) = (uint32_t)1u << STOP_PIN; /* BS0: drive high = run */
     }
     return IG_OK;
 }
@@ -363,7 +377,7 @@ static ig_status op_stop_output_read(void *ctx, bool *asserted)
     if (asserted == NULL) {
         return IG_E_ARG;
     }
-    *asserted = (GPIO_IDR(GPIOB_BASE) & (1u << STOP_PIN)) == 0u; /* the pin's level, read back */
+    *asserted = (GPIO_IDR(GPIOB_BASE) & ((uint32_t)1u << STOP_PIN)) == 0u; /* the pin's level, read back */
     return IG_OK;
 }
 

@@ -20,7 +20,7 @@ void ig_firmware_main(void); /* firmware/targets/stm32g4/main.c; never returns *
  * the stop asserted). */
 static void fatal_handler(void)
 {
-    *(volatile uint32_t *)0x48000418u = 1u << 16;
+    *(volatile uint32_t *)0x48000418u = (uint32_t)1u << 16; // cppcheck-suppress misra-c2012-11.4 ; GPIOB_BSRR (RM0440 GPIO) at its fixed address: this handler must not depend on the board code
     for (;;) {
         __asm__ volatile("" ::: "memory");
     }
@@ -37,7 +37,10 @@ typedef void (*ig_vector)(void);
 
 #define F fatal_handler
 __attribute__((section(".vectors"), used)) static const ig_vector vectors[16u + IG_STM32G4_IRQS] = {
-    (ig_vector)(uintptr_t)ig_ld_stack_top, ig_stm32g4_reset_handler,
+    /* vector 0 is the initial stack pointer, an address the linker defines,
+     * stored in the first handler slot as the architecture requires */
+    (ig_vector)(uintptr_t)&ig_ld_stack_top, // cppcheck-suppress misra-c2012-11.4 ; see the comment above (ARMv7-M ARM B1.5.3)
+    ig_stm32g4_reset_handler,
     /* NMI .. SysTick */
     F, F, F, F, F, 0, 0, 0, 0, F, F, 0, F, F,
     /* IRQ 0..20 */

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "host_sim/audit/ig_audit_report.h"
 #include "host_sim/audit/ig_audit_rng.h"
 #include "models/collision/ig_collision_cli.h"
 #include "models/iso15066/ig_iso15066.h"
@@ -158,9 +159,9 @@ static void *sweep_worker(void *arg)
         const ig_status st = ig_rbd_update_d(job->model, q, s);
         for (uint8_t p = 0u; p < d->n_points; p++) {
             if (st != IG_OK) {
-                job->res->mass_samples[p][i] = NAN;
-                job->res->worst_samples[p][i] = NAN;
-                job->res->speed_samples[p][i] = NAN;
+                job->res->mass_samples[p][i] = IG_AUDIT_NAN;
+                job->res->worst_samples[p][i] = IG_AUDIT_NAN;
+                job->res->speed_samples[p][i] = IG_AUDIT_NAN;
                 continue;
             }
             double v[3];
@@ -240,7 +241,7 @@ static void percentiles(const double *x, uint64_t n, double out[IG_AUDIT_DESIGN_
     }
     for (size_t k = 0u; k < IG_AUDIT_DESIGN_N_PCT; k++) {
         if (m == 0u) {
-            out[k] = NAN;
+            out[k] = IG_AUDIT_NAN;
             continue;
         }
         double pos = (ig_audit_design_pct[k] / 100.0) * (double)(m - 1u);
@@ -253,7 +254,7 @@ static void percentiles(const double *x, uint64_t n, double out[IG_AUDIT_DESIGN_
 double ig_audit_design_allowed(const ig_audit_design_result *res, ig_audit_model m, int region, double mass_kg)
 {
     const ig_audit_limits *L = &res->opts.limits;
-    double v = INFINITY;
+    double v = IG_AUDIT_INF;
     for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
         if (!L->region_guarded[r] || ((region != (int)IG_REGION_COUNT) && (region != r))) {
             continue;
@@ -262,7 +263,7 @@ double ig_audit_design_allowed(const ig_audit_design_result *res, ig_audit_model
         if (m == IG_AUDIT_MODEL_PAPER) {
             x = (res->curve != NULL) ? ig_audit_curve_speed(res->curve, L, (ig_region)r, mass_kg, NULL) : 0.0;
         } else {
-            x = INFINITY;
+            x = IG_AUDIT_INF;
             for (int c = 0; c < (int)IG_CONTACT_COUNT; c++) {
                 double vi = 0.0;
                 if (L->contact_guarded[c]) {
@@ -440,7 +441,7 @@ static ig_status payload_limits(ig_audit_design_result *res, const ig_rbd_model_
         double *lim[2] = {&a->payload_limit_paper_kg, &a->payload_limit_monitor_kg};
         const char **who[2] = {&a->payload_point_paper, &a->payload_point_monitor};
         for (int c = 0; c < 2; c++) {
-            double best = INFINITY;
+            double best = IG_AUDIT_INF;
             for (size_t p = 0u; p < res->n_points; p++) {
                 if (a->payload_point_kg[c][p] < best) {
                     best = a->payload_point_kg[c][p];
@@ -577,7 +578,7 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
         return IG_E_CONFIG;
     }
     /* 4a. distributions and worst lists */
-    double m_lo = INFINITY;
+    double m_lo = IG_AUDIT_INF;
     double m_hi = 0.0;
     for (uint8_t p = 0u; p < d->n_points; p++) {
         ig_audit_design_point *pt = &res->point[p];
@@ -631,7 +632,7 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
     res->curve_s = t2 - t1;
     /* 4b. allowed speeds */
     for (int mi = 0; mi < (int)IG_AUDIT_MODEL_COUNT; mi++) {
-        res->v_everywhere[mi] = NAN;
+        res->v_everywhere[mi] = IG_AUDIT_NAN;
     }
     for (uint8_t p = 0u; p < d->n_points; p++) {
         ig_audit_design_point *pt = &res->point[p];
@@ -639,10 +640,10 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
         for (int mi = 0; mi < (int)IG_AUDIT_MODEL_COUNT; mi++) {
             for (int r = 0; r <= (int)IG_REGION_COUNT; r++) {
                 for (size_t k = 0u; k < N; k++) {
-                    pt->v_pct[mi][r][k] = NAN;
+                    pt->v_pct[mi][r][k] = IG_AUDIT_NAN;
                 }
-                pt->v_everywhere[mi][r] = NAN;
-                pt->v_everywhere_any_dir[mi][r] = NAN;
+                pt->v_everywhere[mi][r] = IG_AUDIT_NAN;
+                pt->v_everywhere_any_dir[mi][r] = IG_AUDIT_NAN;
                 if (!model_on(o, (ig_audit_model)mi) ||
                     ((r < (int)IG_REGION_COUNT) && !o->limits.region_guarded[r])) {
                     continue;
@@ -654,9 +655,9 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
                 pt->v_everywhere_any_dir[mi][r] =
                     ig_audit_design_allowed(res, (ig_audit_model)mi, r, pt->worst_mass_pct[N - 1u]);
             }
-            pt->v_everywhere_direct[mi] = NAN;
+            pt->v_everywhere_direct[mi] = IG_AUDIT_NAN;
             if (model_on(o, (ig_audit_model)mi)) {
-                double vmin = INFINITY;
+                double vmin = IG_AUDIT_INF;
                 for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
                     double v = 0.0;
                     if (!o->limits.region_guarded[r]) {
@@ -697,11 +698,11 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
     for (size_t k = 0u; k < o->n_speeds; k++) {
         ig_audit_design_speed_answer *a = &res->speed_answer[res->n_speed_answers++];
         a->speed_m_s = o->speeds_m_s[k];
-        a->max_mass_paper_kg = NAN;
-        a->max_mass_monitor_kg = NAN;
+        a->max_mass_paper_kg = IG_AUDIT_NAN;
+        a->max_mass_monitor_kg = IG_AUDIT_NAN;
         a->max_mass_iso_kg = iso_max_mass(IG_REGION_NASAL, IG_CONTACT_FREE, a->speed_m_s);
-        a->payload_limit_paper_kg = NAN;
-        a->payload_limit_monitor_kg = NAN;
+        a->payload_limit_paper_kg = IG_AUDIT_NAN;
+        a->payload_limit_monitor_kg = IG_AUDIT_NAN;
         a->payload_point_paper = "";
         a->payload_point_monitor = "";
         if (model_on(o, IG_AUDIT_MODEL_PAPER)) {
@@ -750,9 +751,9 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
         ig_audit_design_mass_answer *a = &res->mass_answer[res->n_mass_answers++];
         a->mass_kg = masses[k];
         a->label = mlabel[k];
-        a->max_speed_paper_m_s = NAN;
-        a->max_speed_monitor_m_s = NAN;
-        a->max_speed_iso_m_s = NAN;
+        a->max_speed_paper_m_s = IG_AUDIT_NAN;
+        a->max_speed_monitor_m_s = IG_AUDIT_NAN;
+        a->max_speed_iso_m_s = IG_AUDIT_NAN;
         double v = 0.0;
         if (model_on(o, IG_AUDIT_MODEL_PAPER) && (a->mass_kg <= IG_COLLISION_MASS_MAX_KG)) {
             double m = fmax(a->mass_kg, IG_COLLISION_MASS_MIN_KG);
@@ -760,7 +761,7 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
                                             &v) == IG_OK) {
                 a->max_speed_paper_m_s = v;
             }
-            double vm = INFINITY;
+            double vm = IG_AUDIT_INF;
             for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
                 if (o->limits.region_guarded[r] &&
                     (ig_audit_region_speed_exact(&o->limits, IG_AUDIT_MODEL_PAPER, (ig_region)r, a->mass_kg, &v) ==
@@ -768,7 +769,7 @@ ig_status ig_audit_design_run(const ig_audit_design_opts *o, ig_audit_design_res
                     vm = fmin(vm, v);
                 }
             }
-            a->max_speed_monitor_m_s = isfinite(vm) ? vm : (double)NAN;
+            a->max_speed_monitor_m_s = isfinite(vm) ? vm : (double)IG_AUDIT_NAN;
         } else if (model_on(o, IG_AUDIT_MODEL_PAPER)) {
             a->max_speed_paper_m_s = 0.0;
             a->max_speed_monitor_m_s = 0.0;

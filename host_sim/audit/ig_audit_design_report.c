@@ -116,7 +116,7 @@ static bool write_fig11(const ig_audit_design_result *res, const char *dir, char
             fm_force[s][i] = (ig_collision_simulate(P, IG_REGION_NASAL, fm_mass[i], res->opts.speeds_m_s[s],
                                                     IG_CONTACT_FREE, &ix, NULL) == IG_OK)
                                  ? ix.peak_force_N
-                                 : NAN;
+                                 : IG_AUDIT_NAN;
             fprintf(f, ",%.6g", fm_force[s][i]);
         }
         fprintf(f, "\n");
@@ -142,7 +142,7 @@ static bool write_fig11(const ig_audit_design_result *res, const char *dir, char
             fv_force[m][i] =
                 (ig_collision_simulate(P, IG_REGION_NASAL, mm, fv_speed[i], IG_CONTACT_FREE, &ix, NULL) == IG_OK)
                     ? ix.peak_force_N
-                    : NAN;
+                    : IG_AUDIT_NAN;
             fprintf(f, ",%.6g", fv_force[m][i]);
         }
         fprintf(f, "\n");
@@ -216,7 +216,7 @@ static bool write_curve(const ig_audit_design_result *res, const char *dir, char
                 if ((r == (int)IG_REGION_COUNT) || L->region_guarded[r]) {
                     v[mi][r][i] = model_on(res, (ig_audit_model)mi)
                                       ? ig_audit_design_allowed(res, (ig_audit_model)mi, r, mass[i])
-                                      : NAN;
+                                      : IG_AUDIT_NAN;
                     fprintf(f, ",%.6g", v[mi][r][i]);
                 }
             }
@@ -325,7 +325,7 @@ static void write_md(FILE *f, const ig_audit_design_result *res)
 {
     const ig_audit_design_opts *o = &res->opts;
     const ig_audit_limits *L = &o->limits;
-    char b1[32], b2[32], b3[32], b4[32], now[32];
+    char b1[32], b2[32], b3[32], b4[32], b5[32], now[32];
     ig_audit_now_utc(now, sizeof now);
     fprintf(f, "# Design audit: %s\n\n", o->robot->name);
     fprintf(f, "Written by `ig-audit design` on %s. How to read it: docs/audit.md.\n\n", now);
@@ -387,7 +387,7 @@ static void write_md(FILE *f, const ig_audit_design_result *res)
                 ig_audit_num(b2, sizeof b2, pt->v_everywhere_direct[0], 4),
                 ig_audit_num(b3, sizeof b3, pt->v_everywhere[1][IG_REGION_COUNT], 4),
                 ig_audit_num(b4, sizeof b4, pt->mass_pct[NP - 1u], 3),
-                ig_audit_num(b1, sizeof b1, pt->v_everywhere_any_dir[0][IG_REGION_COUNT], 4),
+                ig_audit_num(b5, sizeof b5, pt->v_everywhere_any_dir[0][IG_REGION_COUNT], 4),
                 (unsigned long long)pt->n_beyond_model);
     }
     fprintf(f, "\n**Whole arm: paper model %s m/s, ISO/TS 15066 %s m/s.** \"Direct\" re-evaluates the binding mass "
@@ -455,12 +455,12 @@ static void write_md(FILE *f, const ig_audit_design_result *res)
                     ig_audit_num(b1, sizeof b1,
                                  model_on(res, IG_AUDIT_MODEL_PAPER)
                                      ? ig_audit_design_allowed(res, IG_AUDIT_MODEL_PAPER, (int)IG_REGION_COUNT, c->mass_kg)
-                                     : NAN,
+                                     : IG_AUDIT_NAN,
                                  4),
                     ig_audit_num(b2, sizeof b2,
                                  model_on(res, IG_AUDIT_MODEL_ISO)
                                      ? ig_audit_design_allowed(res, IG_AUDIT_MODEL_ISO, (int)IG_REGION_COUNT, c->mass_kg)
-                                     : NAN,
+                                     : IG_AUDIT_NAN,
                                  4));
             reflect_cmd(f, res, p, c);
             fprintf(f, "` |\n");

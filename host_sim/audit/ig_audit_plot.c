@@ -1,6 +1,8 @@
 /* ig_audit_plot: hand-written SVG (see the header). */
 #include "host_sim/audit/ig_audit_plot.h"
 
+#define IG_AUDIT_INF ((double)INFINITY) /* INFINITY is a float constant */
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -127,7 +129,7 @@ bool ig_audit_plot_write(const ig_audit_plot *p, const char *path)
     fr.y0 = p->y_min;
     fr.y1 = p->y_max;
     if (!(p->x_max > p->x_min) || !(p->y_max > p->y_min)) {
-        double xa = INFINITY, xb = -INFINITY, ya = INFINITY, yb = -INFINITY;
+        double xa = IG_AUDIT_INF, xb = -IG_AUDIT_INF, ya = IG_AUDIT_INF, yb = -IG_AUDIT_INF;
         for (size_t s = 0u; s < p->n_series; s++) {
             for (size_t i = 0u; i < p->series[s].n; i++) {
                 double x = p->series[s].x[i];

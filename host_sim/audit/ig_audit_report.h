@@ -4,8 +4,12 @@
 #ifndef IG_AUDIT_REPORT_H
 #define IG_AUDIT_REPORT_H
 
+/* a double NaN (NAN is a float constant) */
+#define IG_AUDIT_NAN ((double)NAN)
+
 #include <stdbool.h>
 #include <stddef.h>
+#include <math.h>
 #include <stdio.h>
 
 /* Creates dir (one level, mode 0755) if it does not exist. false with a

@@ -158,7 +158,7 @@ ig_status ig_audit_region_speed_exact(const ig_audit_limits *L, ig_audit_model m
         *v_m_s = 0.0;
         return IG_OK;
     }
-    double best = INFINITY;
+    double best = IG_AUDIT_INF;
     for (int c = 0; c < (int)IG_CONTACT_COUNT; c++) {
         if (!L->contact_guarded[c]) {
             continue;
@@ -328,7 +328,7 @@ ig_status ig_audit_curve_build(ig_audit_curve *c, const ig_audit_limits *L, doub
     for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
         c->built[r] = L->region_guarded[r];
         for (int ci = 0; ci < (int)IG_CONTACT_COUNT; ci++) {
-            double run = INFINITY;
+            double run = IG_AUDIT_INF;
             for (size_t i = 0u; i < n; i++) {
                 double v = c->v_raw[r][ci][i];
                 run = (v < run) ? v : run;
@@ -369,7 +369,7 @@ double ig_audit_curve_speed(const ig_audit_curve *c, const ig_audit_limits *L, i
     if (i >= c->n) {
         return 0.0;
     }
-    double v = INFINITY;
+    double v = IG_AUDIT_INF;
     for (int ci = 0; ci < (int)IG_CONTACT_COUNT; ci++) {
         if (L->contact_guarded[ci]) {
             double x = c->v_mono[r][ci][i];
@@ -396,14 +396,14 @@ double ig_audit_curve_speed_upper_bound(const ig_audit_curve *c, const ig_audit_
     if ((i < c->n) && (c->mass_kg[i] == mass_kg)) {
         /* exactly on a grid mass: its own value */
     } else if (i == 0u) {
-        return INFINITY;
+        return IG_AUDIT_INF;
     } else {
         i--;
     }
     if (i >= c->n) {
         i = c->n - 1u;
     }
-    double v = INFINITY;
+    double v = IG_AUDIT_INF;
     for (int ci = 0; ci < (int)IG_CONTACT_COUNT; ci++) {
         if (L->contact_guarded[ci]) {
             double x = c->v_raw[r][ci][i];

@@ -29,6 +29,7 @@
 #define IG_AUDIT_SPEED_H
 
 #include <stdbool.h>
+#include <math.h>
 #include <stddef.h>
 
 #include "models/collision/ig_collision.h"
@@ -40,6 +41,8 @@
 #define IG_AUDIT_CURVE_MAX_POINTS 4096u
 /* the speed search's resolution (the same as ig_collision_max_safe_speed) */
 #define IG_AUDIT_SPEED_TOL_M_S 1.0e-4
+/* double infinity and NaN (INFINITY and NAN are float constants) */
+#define IG_AUDIT_INF ((double)INFINITY)
 
 typedef enum {
     IG_AUDIT_MODEL_PAPER = 0,

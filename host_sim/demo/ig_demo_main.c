@@ -11,13 +11,27 @@
  * with their injury indices, and build/demo/demo.svg plots speed against
  * allowed speed and predicted force against tolerance over time.
  *
- *   ig-demo [--scenario FILE] [--human FILE] [--fast] [--svg FILE]
- * --fast skips the real-time pacing of the live view. */
+ *   ig-demo [--transport auto|vcan|uml|sim] [--scenario FILE] [--human FILE]
+ *           [--fast] [--svg FILE]
+ * --fast skips the real-time pacing of the live view (sim transport).
+ *
+ * Transport of the run with the monitor (auto: the first that works, and
+ * it says which):
+ *   vcan  the machine's own vcan0: build/impactguard (1 kHz timer) and
+ *         build/ig-plant (real-time pacing) as processes, through
+ *         tests/hil/with_vcan.sh (WITH_VCAN_MODE=host) and demo_bus.sh;
+ *   uml   the same processes inside user-mode Linux, bus-synchronous
+ *         (impactguard --tick sync, ig-plant --pace sync; docs/simulator.md);
+ *   sim   in-process, in lockstep on the simulated bus (hal/sim).
+ * The run without the monitor (the counterfactual) is always in-process: no
+ * monitor, no bus needed. A bus run that fails falls back to sim and says
+ * so. Only the default scenario and human go over the bus. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -35,6 +49,89 @@ static ig_plant_lockstep g_mon;
 static ig_scenario g_scn;
 static sample g_s[MAX_SAMPLES];
 static size_t g_n;
+
+/* ---- the run over vcan / UML -------------------------------------------- */
+
+static ig_plant_contact_event g_bus_contact;
+
+static bool run_ok(const char *cmd)
+{
+    int rc = system(cmd);
+    return rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 0;
+}
+
+static bool parse_contact_line(const char *line, ig_plant_contact_event *c)
+{
+    char region[32];
+    double tol = 0.0;
+    memset(c, 0, sizeof *c);
+    int n = sscanf(line,
+                   "ig-plant: contact region=%31s t_s=%lf speed_m_s=%lf mass_kg=%lf peak_force_N=%lf tolerance_N=%lf "
+                   "hic36=%lf a3ms_head_g=%lf neck_moment_Nm=%lf neck_shear_N=%lf chest_deflection_mm=%lf",
+                   region, &c->t_s, &c->speed_m_s, &c->mass_kg, &c->ind.peak_force_N, &tol, &c->ind.hic36,
+                   &c->ind.a3ms_head_g, &c->ind.neck_moment_Nm, &c->ind.neck_shear_N, &c->ind.chest_deflection_mm);
+    if (n != 11) {
+        return false;
+    }
+    for (int r = 0; r < IG_REGION_COUNT; r++) {
+        if (strcmp(region, ig_plant_region_name((ig_region)r)) == 0) {
+            c->region = (ig_region)r;
+        }
+    }
+    c->tolerance_N = tol;
+    c->within_tolerance = c->ind.peak_force_N <= tol;
+    c->happened = true;
+    return true;
+}
+
+/* Runs demo_bus.sh through with_vcan.sh in `mode` (host|uml), relaying the
+ * live view; fills g_s from the trace. True when the run completed. */
+static bool run_bus(const char *mode, const char *pace)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd,
+             "WITH_VCAN_MODE=%s WITH_VCAN_STREAM=1 WITH_VCAN_TIMEOUT=150 tests/hil/with_vcan.sh "
+             "tests/hil/demo_bus.sh build/demo %s 2>&1",
+             mode, pace);
+    remove("build/demo/trace.csv");
+    FILE *p = popen(cmd, "r");
+    if (p == NULL) {
+        return false;
+    }
+    char line[1024];
+    bool have_result = false;
+    memset(&g_bus_contact, 0, sizeof g_bus_contact);
+    while (fgets(line, sizeof line, p) != NULL) {
+        if (strncmp(line, "ig-plant: contact ", 18) == 0) {
+            (void)parse_contact_line(line, &g_bus_contact);
+        } else if (strncmp(line, "ig-plant: result ", 17) == 0) {
+            have_result = true;
+            printf("  %s", line + 10);
+        } else {
+            fputs(line, stdout);
+        }
+        fflush(stdout);
+    }
+    int rc = pclose(p);
+    FILE *t = fopen("build/demo/trace.csv", "r");
+    g_n = 0;
+    if (t != NULL) {
+        char row[512];
+        if (fgets(row, sizeof row, t) != NULL) { /* header */
+            while (g_n < MAX_SAMPLES && fgets(row, sizeof row, t) != NULL) {
+                sample *s = &g_s[g_n];
+                if (sscanf(row, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &s->t, &s->v_req, &s->v_meas, &s->v_allowed,
+                           &s->mass, &s->f_nasal, &s->f_larynx, &s->f_chest, &s->alpha, &s->state) == 10) {
+                    g_n++;
+                }
+            }
+        }
+        fclose(t);
+    }
+    /* exit 1 = the scenario's expectation failed: still a completed run */
+    bool done = have_result && rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) <= 1 && g_n > 0;
+    return done;
+}
 
 static void sleep_until(double t0, double t)
 {
@@ -160,17 +257,29 @@ int main(int argc, char **argv)
     const char *human_path = "host_sim/scenarios/human_side.txt";
     const char *svg_path = "build/demo/demo.svg";
     bool fast = false;
+    const char *transport = "auto";
+    bool custom = false;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--fast") == 0) {
+        if (i + 1 < argc && strcmp(argv[i], "--transport") == 0) {
+            transport = argv[++i];
+            if (strcmp(transport, "auto") != 0 && strcmp(transport, "vcan") != 0 && strcmp(transport, "uml") != 0 &&
+                strcmp(transport, "sim") != 0) {
+                fprintf(stderr, "ig-demo: --transport: expected auto, vcan, uml or sim\n");
+                return 2;
+            }
+        } else if (strcmp(argv[i], "--fast") == 0) {
             fast = true;
         } else if (i + 1 < argc && strcmp(argv[i], "--scenario") == 0) {
             scn_path = argv[++i];
+            custom = true;
         } else if (i + 1 < argc && strcmp(argv[i], "--human") == 0) {
             human_path = argv[++i];
+            custom = true;
         } else if (i + 1 < argc && strcmp(argv[i], "--svg") == 0) {
             svg_path = argv[++i];
         } else {
-            fprintf(stderr, "ig-demo: unknown argument '%s' (--scenario FILE, --human FILE, --svg FILE, --fast)\n",
+            fprintf(stderr, "ig-demo: unknown argument '%s' (--transport auto|vcan|uml|sim, --scenario FILE, "
+                            "--human FILE, --svg FILE, --fast)\n",
                     argv[i]);
             return 2;
         }
@@ -191,9 +300,29 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("impactguard demo: %s asked to move its flange at 1.5 m/s toward a seated human's face\n", robot->name);
-    printf("transport: in-process simulated CAN bus (hal/sim, lockstep, CAN FD); the same firmware/app code as "
-           "build/impactguard\n");
-    printf("scenario %s, human %s\n\n", scn_path, human_path);
+    printf("scenario %s, human %s\n", scn_path, human_path);
+    mkdir("build", 0777);
+    mkdir("build/demo", 0777);
+    /* which transport: the machine's vcan, else user-mode Linux, else in-process */
+    const char *bus_mode = NULL;
+    if (strcmp(transport, "sim") != 0 && custom) {
+        printf("transport: --scenario/--human given: only the default scenario runs over a bus\n");
+    } else if (strcmp(transport, "sim") != 0) {
+        bool want_vcan = strcmp(transport, "auto") == 0 || strcmp(transport, "vcan") == 0;
+        bool want_uml = strcmp(transport, "auto") == 0 || strcmp(transport, "uml") == 0;
+        if (access("build/impactguard", X_OK) != 0 || access("build/ig-plant", X_OK) != 0) {
+            printf("transport: build/impactguard or build/ig-plant missing: no bus run\n");
+        } else if (want_vcan && run_ok("WITH_VCAN_MODE=host tests/hil/with_vcan.sh true >/dev/null 2>&1")) {
+            bus_mode = "host";
+        } else if (want_uml && (run_ok("command -v linux.uml >/dev/null 2>&1") || access("/usr/bin/linux.uml", X_OK) == 0)) {
+            if (want_vcan) {
+                printf("transport: this kernel has no vcan\n");
+            }
+            bus_mode = "uml";
+        } else {
+            printf("transport: no vcan on this kernel and user-mode Linux is not installed\n");
+        }
+    }
 
     /* 1. without the monitor */
     if (ig_plant_lockstep_init(&g_free, robot, &g_scn, &human, 1u, false, true) != IG_OK) {
@@ -202,7 +331,50 @@ int main(int argc, char **argv)
     }
     while (ig_plant_lockstep_cycle(&g_free)) {
     }
-    /* 2. with the monitor, live */
+    /* 2. with the monitor, live: over the bus when there is one */
+    bool bus_done = false;
+    if (bus_mode != NULL) {
+        bool uml = strcmp(bus_mode, "uml") == 0;
+        printf("transport: %s: the real build/impactguard and build/ig-plant as processes on vcan0, CAN FD, %s\n",
+               uml ? "user-mode Linux (this kernel has no CAN)" : "this machine's vcan0",
+               uml ? "bus-synchronous pacing (the plant is the time master; the monitor runs one cycle per SYNC): "
+                     "user-mode Linux cannot keep 1 kHz in real time"
+                   : "1 kHz real time");
+        if (uml) {
+            printf("           booting user-mode Linux (about 15 s) ...\n");
+        }
+        printf("\n");
+        fflush(stdout);
+        bus_done = run_bus(bus_mode, uml ? "sync" : "rt");
+        if (!bus_done) {
+            printf("\ntransport: the run over %s did not complete; falling back to the in-process simulated bus\n",
+                   uml ? "user-mode Linux" : "vcan");
+        }
+    }
+    if (bus_done) {
+        printf("\n\nsummary (run with the monitor: over %s)\n", strcmp(bus_mode, "uml") == 0 ? "vcan0 in user-mode Linux" : "vcan0");
+        print_contact("without the monitor:", &g_free.plant.contact);
+        print_contact("with the monitor:", &g_bus_contact);
+        double amin = 1.0;
+        int last_state = -1;
+        for (size_t i = 0; i < g_n; i++) {
+            if (g_s[i].state == (int)IG_MONITOR_RUN && g_s[i].alpha < amin) {
+                amin = g_s[i].alpha;
+            }
+            last_state = g_s[i].state;
+        }
+        printf("  monitor: final state %s, smallest alpha %.3f (from its STATUS frames)\n",
+               last_state >= 0 ? ig_monitor_state_name((ig_monitor_state_id)last_state) : "-", amin);
+        if (write_svg(svg_path, IG_TOL_NASAL_FORCE_N, g_free.plant.contact.happened ? g_free.plant.contact.t_s : -1.0,
+                      g_bus_contact.happened ? g_bus_contact.t_s : -1.0) == 0) {
+            printf("  plot: %s\n", svg_path);
+        } else {
+            printf("  plot: cannot write %s\n", svg_path);
+        }
+        return g_bus_contact.happened ? (g_bus_contact.within_tolerance ? 0 : 1) : 0;
+    }
+    printf("transport: in-process simulated CAN bus (hal/sim, lockstep, CAN FD); the same firmware/app code as "
+           "build/impactguard\n\n");
     if (ig_plant_lockstep_init(&g_mon, robot, &g_scn, &human, 1u, true, true) != IG_OK) {
         fprintf(stderr, "ig-demo: the monitor refused its configuration\n");
         return 1;
@@ -264,8 +436,6 @@ int main(int argc, char **argv)
     printf("  monitor: final state %s, fault %s, smallest alpha %.3f, model-uncertainty factor %.2f\n",
            ig_monitor_state_name(o->state), ig_monitor_fault_name(o->fault), amin,
            (double)g_mon.cfg.monitor.model_uncertainty_factor);
-    mkdir("build", 0777);
-    mkdir("build/demo", 0777);
     if (write_svg(svg_path, IG_TOL_NASAL_FORCE_N, g_free.plant.contact.happened ? g_free.plant.contact.t_s : -1.0,
                   g_mon.plant.contact.happened ? g_mon.plant.contact.t_s : -1.0) == 0) {
         printf("  plot: %s\n", svg_path);

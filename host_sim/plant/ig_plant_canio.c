@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <stdio.h>
@@ -139,18 +140,16 @@ size_t ig_plant_canio_receive(ig_plant_canio *io, ig_can_frame *f, size_t cap, u
     struct canfd_frame cf[IG_PLANT_CANIO_BATCH];
     struct iovec iov[IG_PLANT_CANIO_BATCH];
     struct mmsghdr mh[IG_PLANT_CANIO_BATCH];
-    union {
-        char buf[CMSG_SPACE(sizeof(struct timeval))];
-        struct cmsghdr align;
-    } ctrl[IG_PLANT_CANIO_BATCH];
+    /* control buffers, 8-byte aligned as cmsghdr needs */
+    uint64_t ctrl[IG_PLANT_CANIO_BATCH][(CMSG_SPACE(sizeof(struct timeval)) + 7u) / 8u];
     memset(mh, 0, sizeof(mh[0]) * cap);
     for (size_t i = 0; i < cap; i++) {
         iov[i].iov_base = &cf[i];
         iov[i].iov_len = sizeof cf[i];
         mh[i].msg_hdr.msg_iov = &iov[i];
         mh[i].msg_hdr.msg_iovlen = 1;
-        mh[i].msg_hdr.msg_control = ctrl[i].buf;
-        mh[i].msg_hdr.msg_controllen = sizeof ctrl[i].buf;
+        mh[i].msg_hdr.msg_control = ctrl[i];
+        mh[i].msg_hdr.msg_controllen = sizeof ctrl[i];
     }
     int r;
     do {

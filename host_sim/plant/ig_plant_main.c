@@ -4,6 +4,9 @@
  *            [--seed N] [--profile native|cia402] [--fd] [--monitor-pid PID]
  *            [--pace rt|sync] [--answer-timeout-ms N] [--sync-id HEX]
  *            [--end-after-stop-ms N] [--trace FILE] [--view] [--quiet]
+ *            [--ext-window T,D] [--ext-replace-state] [--ext-signal FILE]
+ *            [--expect-stop-ms X]
+ *   ig-plant --forge spoof|crc|counter_jump --robot R --count N
  *
  * Runs the drives, the motion controller, the human and the scenario's
  * faults, exchanging native-profile frames with the monitor
@@ -28,6 +31,21 @@
  * flange speed, allowed speed and reflected mass of point 0 from the
  * monitor's diagnostics, predicted nasal/larynx/chest force, alpha,
  * state); --view prints the demo's live line every 20 cycles.
+ * Faults from outside (tests/hil/hil_vcan.sh, cansend): --ext-window T,D
+ * marks simulated [T, T+D) as an outside fault window. In sync pacing each
+ * cycle of the window waits (at most 10 s) until a frame from another
+ * sender arrives on one of the plant's own ids (the plant never receives
+ * its own frames), so every cycle of the window carries an injected frame
+ * whatever the injector's speed. --ext-replace-state leaves out the plant's
+ * joint-state frame in the window: the injected one replaces it, as a frame
+ * corrupted on the wire does. The window's start counts as the first fault;
+ * --expect-stop-ms X expects the safe stop within X ms of it. --ext-signal
+ * FILE is created when the window begins (the injector starts on it).
+ * --forge prints N frames in cansend syntax for the injector: spoof
+ * (VEL_REQUEST_FD, 3 rad/s on every joint, its own valid alive counters),
+ * crc (JOINT_STATES_FD at the middle of each joint's range, valid counters,
+ * CRC byte flipped), counter_jump (JOINT_STATES_FD, valid CRC, the alive
+ * counter advancing 5 per frame: beyond the monitor's max delta of 3).
  * At the end prints one line
  *   ig-plant: result cycles=N ran=0|1 first_fault_s=T stop_state_ms=X
  *     stop_output_ms=X clamped=N unanswered_max=N contact=REGION|none ...
@@ -80,6 +98,66 @@ static ig_plant_wire g_wire;
 static ig_scenario g_scn;
 static ig_plant_canio g_io;
 
+/* --forge: frames for an outside injector, one per line, cansend syntax */
+static int forge(const char *kind, const ig_robot_desc *robot, unsigned long count)
+{
+    ig_native_tx tx;
+    ig_native_tx_init(&tx);
+    for (unsigned long i = 0; i < count; i++) {
+        ig_can_frame f;
+        ig_status st;
+        if (strcmp(kind, "spoof") == 0) {
+            ig_native_vel_all va;
+            memset(&va, 0, sizeof va);
+            va.cycle_tag = (uint8_t)(i & 0xFu);
+            va.n_joints = robot->n_joints;
+            for (uint8_t j = 0; j < robot->n_joints; j++) {
+                va.dq_rad_s[j] = 3.0f;
+            }
+            st = ig_native_encode_vel_request_fd(&tx, &va, &f);
+        } else {
+            ig_native_joint_states js;
+            memset(&js, 0, sizeof js);
+            js.cycle_tag = (uint8_t)(i & 0xFu);
+            js.n_joints = robot->n_joints;
+            for (uint8_t j = 0; j < robot->n_joints; j++) {
+                js.q_rad[j] = (float)(0.5 * (robot->joints[j].pos_min + robot->joints[j].pos_max));
+            }
+            if (strcmp(kind, "counter_jump") == 0) {
+                int slot = ig_native_slot_of_id(IG_NATIVE_ID_JOINT_STATES_FD);
+                for (int k = 0; k < 4 && slot >= 0; k++) {
+                    tx.counter[slot] = ig_e2e_next_counter(tx.counter[slot]);
+                }
+            }
+            st = ig_native_encode_joint_states_fd(&tx, &js, &f);
+            if (st == IG_OK && strcmp(kind, "crc") == 0) {
+                f.data[0] ^= 0x01u;
+            }
+        }
+        if (st != IG_OK) {
+            fprintf(stderr, "ig-plant: --forge: encoder refused frame %lu\n", i);
+            return 1;
+        }
+        printf("%03X##1", (unsigned)f.id);
+        for (uint8_t b = 0; b < f.len; b++) {
+            printf("%02X", f.data[b]);
+        }
+        printf("\n");
+    }
+    return 0;
+}
+
+/* Ids the plant sends: a frame received on one of them is another node's. */
+static bool is_foreign(const ig_can_frame *f)
+{
+    if ((f->flags & (IG_CAN_FLAG_ERR | IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR)) != 0u) {
+        return false;
+    }
+    return (f->id >= IG_NATIVE_ID_JOINT_STATE_BASE && f->id <= IG_NATIVE_ID_VEL_REQUEST_FD) ||
+           f->id == IG_NATIVE_ID_CONFIG_REQUEST || f->id == IG_NATIVE_ID_CONFIG_REQUEST_FD ||
+           f->id == IG_NATIVE_ID_FAULT_RESET;
+}
+
 static bool parse_ulong(const char *v, unsigned long lo, unsigned long hi, int base, unsigned long *out)
 {
     char *end = NULL;
@@ -120,6 +198,12 @@ int main(int argc, char **argv)
     unsigned long answer_timeout_ms = 1000;
     unsigned long sync_id = 0x080;
     long end_after_stop_ms = -1;
+    const char *forge_kind = NULL;
+    unsigned long forge_count = 0;
+    double ext_at_s = -1.0, ext_for_s = 0.0, expect_stop_ms = -1.0;
+    bool ext_replace_state = false;
+    const char *ext_signal = NULL;
+    bool ext_signalled = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -133,6 +217,10 @@ int main(int argc, char **argv)
         }
         if (strcmp(a, "--view") == 0) {
             view = true;
+            continue;
+        }
+        if (strcmp(a, "--ext-replace-state") == 0) {
+            ext_replace_state = true;
             continue;
         }
         if (v == NULL) {
@@ -150,6 +238,27 @@ int main(int argc, char **argv)
             human_path = v;
         } else if (strcmp(a, "--profile") == 0) {
             profile = v;
+        } else if (strcmp(a, "--forge") == 0) {
+            if (strcmp(v, "spoof") != 0 && strcmp(v, "crc") != 0 && strcmp(v, "counter_jump") != 0) {
+                return usage("--forge: expected spoof, crc or counter_jump");
+            }
+            forge_kind = v;
+        } else if (strcmp(a, "--count") == 0) {
+            if (!parse_ulong(v, 1, 100000, 10, &forge_count)) {
+                return usage("--count: expected 1..100000");
+            }
+        } else if (strcmp(a, "--ext-window") == 0) {
+            if (sscanf(v, "%lf,%lf", &ext_at_s, &ext_for_s) != 2 || !(ext_at_s >= 0.0) || !(ext_for_s > 0.0) ||
+                ext_at_s > 3600.0 || ext_for_s > 60.0) {
+                return usage("--ext-window: expected T,D in seconds (0 <= T <= 3600, 0 < D <= 60)");
+            }
+        } else if (strcmp(a, "--ext-signal") == 0) {
+            ext_signal = v;
+        } else if (strcmp(a, "--expect-stop-ms") == 0) {
+            if (!parse_ulong(v, 1, 60000, 10, &x)) {
+                return usage("--expect-stop-ms: expected 1..60000");
+            }
+            expect_stop_ms = (double)x;
         } else if (strcmp(a, "--trace") == 0) {
             trace_path = v;
         } else if (strcmp(a, "--pace") == 0) {
@@ -192,6 +301,13 @@ int main(int argc, char **argv)
             snprintf(m, sizeof m, "unknown option '%s'", a);
             return usage(m);
         }
+    }
+    if (forge_kind != NULL) {
+        const ig_robot_desc *fr = robot_name != NULL ? ig_robot_find(robot_name) : NULL;
+        if (fr == NULL || forge_count == 0u) {
+            return usage("--forge needs --robot (a known robot) and --count N");
+        }
+        return forge(forge_kind, fr, forge_count);
     }
     if (ifname == NULL || scn_path == NULL) {
         return usage("--can and --scenario are required");
@@ -266,7 +382,16 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    double last_fault_end_s = -1.0;
+    if (ext_at_s >= 0.0) {
+        if (g_plant.first_fault_s < 0.0 || ext_at_s < g_plant.first_fault_s) {
+            g_plant.first_fault_s = ext_at_s;
+        }
+        if (expect_stop_ms > 0.0) {
+            g_scn.expect_safe_stop = true;
+            g_scn.expect_stop_within_ms = expect_stop_ms;
+        }
+    }
+    double last_fault_end_s = ext_at_s >= 0.0 ? ext_at_s + ext_for_s : -1.0;
     for (uint8_t i = 0; i < g_scn.n_faults; i++) {
         const ig_scn_fault *f = &g_scn.faults[i];
         double e = f->at_s + (f->for_s > 0.0 ? f->for_s : g_plant.dt_s) + f->delay_ms * 1e-3;
@@ -299,6 +424,7 @@ int main(int argc, char **argv)
     uint32_t unanswered_max = 0;
     uint32_t overruns = 0;
     uint32_t timeouts = 0;
+    uint32_t ext_missed = 0;
     uint32_t pending = 0;
     bool silent = false;
     bool stalled = false;
@@ -414,6 +540,41 @@ int main(int argc, char **argv)
         ig_plant_cycle_begin(&g_plant, &tx);
         ig_can_frame out[IG_PLANT_WIRE_MAX_OUT + 2u];
         size_t n = ig_plant_wire_encode(&g_wire, &g_plant, &tx, t_s, out, IG_PLANT_WIRE_MAX_OUT);
+        const bool in_ext = ext_at_s >= 0.0 && t_s + 0.5 * period_s >= ext_at_s && t_s + 0.5 * period_s < ext_at_s + ext_for_s;
+        if (in_ext && ext_replace_state) {
+            size_t keep = 0;
+            for (size_t i = 0; i < n; i++) {
+                if (out[i].id != IG_NATIVE_ID_JOINT_STATES_FD &&
+                    !(out[i].id >= IG_NATIVE_ID_JOINT_STATE_BASE && out[i].id < IG_NATIVE_ID_JOINT_STATES_FD)) {
+                    out[keep++] = out[i];
+                }
+            }
+            n = keep;
+        }
+        if (in_ext && ext_signal != NULL && !ext_signalled) {
+            FILE *sf = fopen(ext_signal, "w");
+            if (sf != NULL) {
+                fclose(sf);
+            }
+            ext_signalled = true;
+        }
+        if (in_ext && sync) {
+            /* one injected frame per cycle of the window (bounded wait) */
+            bool seen = false;
+            for (int tries = 0; tries < 100 && !seen && !g_stop; tries++) {
+                size_t got = ig_plant_canio_receive(&g_io, in, IG_PLANT_CANIO_BATCH, 100000u);
+                for (size_t i = 0; i < got; i++) {
+                    if (is_foreign(&in[i])) {
+                        seen = true;
+                    } else if ((in[i].flags & IG_CAN_FLAG_ERR) == 0u) {
+                        ig_plant_wire_receive(&g_wire, &g_plant, &in[i], t_s);
+                    }
+                }
+            }
+            if (!seen) {
+                ext_missed++;
+            }
+        }
         if (ig_plant_fault_active(&g_plant, IG_FAULT_BUS_OFF, IG_SCN_MSG_ANY, t_s) != NULL) {
             ig_hal_make_error_frame(&out[n++], IG_CAN_ERR_BUSOFF, 0u, 255u, 0u, 0u);
         }
@@ -483,13 +644,14 @@ int main(int argc, char **argv)
     const ig_plant_contact_event *c = &g_plant.contact;
     printf("ig-plant: result pace=%s cycles=%llu ran=%d first_fault_s=%.6f stop_state_ms=%.3f stop_output_ms=%.3f "
            "clamped=%u unanswered_max=%u contact=%s speed_m_s=%.4f mass_kg=%.3f peak_force_N=%.2f "
-           "within_tolerance=%d overruns=%u timeouts=%u decode_errors=%u wall_s=%.3f syscalls=%llu expect=%s\n",
+           "within_tolerance=%d overruns=%u timeouts=%u ext_missed=%u decode_errors=%u wall_s=%.3f syscalls=%llu "
+           "expect=%s\n",
            sync ? "sync" : "rt", (unsigned long long)g_plant.cycle, was_running ? 1 : 0, g_plant.first_fault_s,
            t_stop_state >= 0.0 ? t_stop_state * 1e3 : -1.0, t_stop_output >= 0.0 ? t_stop_output * 1e3 : -1.0,
            clamped, unanswered_max, c->happened ? ig_plant_region_name(c->region) : "none",
            c->happened ? c->speed_m_s : 0.0, c->happened ? c->mass_kg : 0.0,
            c->happened ? c->ind.peak_force_N : 0.0, c->happened ? (c->within_tolerance ? 1 : 0) : 1, overruns,
-           timeouts, g_wire.decode_errors, wall_s, (unsigned long long)g_io.syscalls, expect);
+           timeouts, ext_missed, g_wire.decode_errors, wall_s, (unsigned long long)g_io.syscalls, expect);
     if (c->happened) {
         const ig_injury_indices *ind = &c->ind;
         printf("ig-plant: contact region=%s t_s=%.4f speed_m_s=%.4f mass_kg=%.3f peak_force_N=%.2f tolerance_N=%.1f "

@@ -23,3 +23,9 @@ TEST_SCRIPTS += tests/hil/hil_vcan.sh
 .PHONY: hil
 hil: build/impactguard build/ig-plant
 	@tests/hil/hil_vcan.sh
+
+# build/hil/ig-hil-check: the HIL suite's independent limit check and figures
+HOST_PROGS += build/hil/ig-hil-check
+build/hil/ig-hil-check: build/host/obj/tests/hil/ig_hil_check.o build/host/lib/libig_tables.a build/host/lib/libig.a
+	@mkdir -p $(@D)
+	$(CC) -o $@ $< build/host/lib/libig_tables.a build/host/lib/libig.a build/host/lib/libig_tables.a build/host/lib/libig.a $(HOST_LDLIBS) -lpthread

@@ -310,9 +310,97 @@ static void store_link_d(rbd_model *m, uint32_t i, const double align[9], const 
     m->link_mass_kg[i] = (ig_real)b->m;
     for (uint32_t k = 0u; k < 3u; k++) {
         m->link_com_m[i][k] = (ig_real)c[k];
+        m->link_moment_kgm[i][k] = (ig_real)(b->m * c[k]);
     }
     for (uint32_t k = 0u; k < 6u; k++) {
         m->link_inertia_kgm2[i][k] = (ig_real)i6[k];
+    }
+    /* about the joint origin (parallel axes): I_o = I_c + m (|c|^2 E - c c^T);
+     * every diagonal term a sum of non-negative parts */
+    const double mm = b->m;
+    m->link_inertia_o_kgm2[i][0] = (ig_real)(i6[0] + (mm * ((c[1] * c[1]) + (c[2] * c[2]))));
+    m->link_inertia_o_kgm2[i][1] = (ig_real)(i6[1] + (mm * ((c[0] * c[0]) + (c[2] * c[2]))));
+    m->link_inertia_o_kgm2[i][2] = (ig_real)(i6[2] + (mm * ((c[0] * c[0]) + (c[1] * c[1]))));
+    m->link_inertia_o_kgm2[i][3] = (ig_real)(i6[3] - (mm * c[0] * c[1]));
+    m->link_inertia_o_kgm2[i][4] = (ig_real)(i6[4] - (mm * c[0] * c[2]));
+    m->link_inertia_o_kgm2[i][5] = (ig_real)(i6[5] - (mm * c[1] * c[2]));
+}
+
+/* Rotation entries this close to 0 or +-1 are rounding of an exact value
+ * (rpy angles that are multiples of pi/2 give cos = 6e-17 in double). */
+#define PERM_SNAP_TOL 1.0e-14
+
+/* If r is a signed permutation to within PERM_SNAP_TOL per entry, snaps it
+ * to exactly that (so the general product and the re-indexing agree) and
+ * returns true; otherwise leaves r as it is and returns false. */
+static bool snap_signed_perm_d(double r[9])
+{
+    bool ok = true;
+    uint32_t row_count[3] = {0u, 0u, 0u};
+    uint32_t col_count[3] = {0u, 0u, 0u};
+    for (uint32_t k = 0u; k < 9u; k++) {
+        const double a = ig_fabs_d(r[k]);
+        if (ig_fabs_d(a - 1.0) <= PERM_SNAP_TOL) {
+            row_count[k / 3u]++;
+            col_count[k % 3u]++;
+        } else if (!(a <= PERM_SNAP_TOL)) {
+            ok = false;
+        } else {
+            /* a zero */
+        }
+    }
+    for (uint32_t k = 0u; k < 3u; k++) {
+        ok = ok && (row_count[k] == 1u) && (col_count[k] == 1u);
+    }
+    if (ok) {
+        for (uint32_t k = 0u; k < 9u; k++) {
+            const double a = ig_fabs_d(r[k]);
+            r[k] = (a <= PERM_SNAP_TOL) ? 0.0 : ((r[k] > 0.0) ? 1.0 : -1.0);
+        }
+    }
+    return ok;
+}
+
+/* Stores fixed rotation i (row-major, double) and its permutation form. */
+static void store_fixed_rot_d(rbd_model *m, uint32_t i, double fr[9])
+{
+    const bool perm = snap_signed_perm_d(fr);
+    m->fixed_is_perm[i] = perm;
+    for (uint32_t k = 0u; k < 9u; k++) {
+        m->fixed_rot[i][k] = (ig_real)fr[k];
+    }
+    for (uint32_t a = 0u; a < 3u; a++) {
+        m->perm_col[i][a] = (uint8_t)a;
+        m->perm_col_sign[i][a] = ONE;
+        m->perm_row[i][a] = (uint8_t)a;
+        m->perm_row_sign[i][a] = ONE;
+    }
+    if (perm) {
+        for (uint32_t a = 0u; a < 3u; a++) {
+            for (uint32_t c = 0u; c < 3u; c++) {
+                const double v = fr[(a * 3u) + c];
+                if (v != 0.0) {
+                    m->perm_row[i][a] = (uint8_t)c;
+                    m->perm_row_sign[i][a] = (ig_real)v;
+                    m->perm_col[i][c] = (uint8_t)a;
+                    m->perm_col_sign[i][c] = (ig_real)v;
+                }
+            }
+        }
+    }
+    /* (F S F^T)_ab = s_a s_b S_{p_a p_b}, entries in the order xx yy zz xy xz yz */
+    static const uint8_t ea[6] = {0u, 1u, 2u, 0u, 0u, 1u};
+    static const uint8_t eb[6] = {0u, 1u, 2u, 1u, 2u, 2u};
+    for (uint32_t e = 0u; e < 6u; e++) {
+        const uint32_t pa = (uint32_t)m->perm_row[i][ea[e]];
+        const uint32_t pb = (uint32_t)m->perm_row[i][eb[e]];
+        uint32_t src = pa; /* diagonal */
+        if (pa != pb) {
+            /* off-diagonal pair {0,1} -> 3, {0,2} -> 4, {1,2} -> 5 */
+            src = 2u + pa + pb;
+        }
+        m->perm_sym_src[i][e] = (uint8_t)src;
+        m->perm_sym_sign[i][e] = m->perm_row_sign[i][ea[e]] * m->perm_row_sign[i][eb[e]];
     }
 }
 
@@ -451,7 +539,13 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
         }
         for (uint32_t k = 0u; k < 6u; k++) {
             tmp.link_inertia_kgm2[i][k] = ZERO;
+            tmp.link_inertia_o_kgm2[i][k] = ZERO;
         }
+        for (uint32_t k = 0u; k < 3u; k++) {
+            tmp.link_moment_kgm[i][k] = ZERO;
+        }
+        double ident[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+        store_fixed_rot_d(&tmp, i, ident);
     }
     for (uint32_t i = 0u; i < n; i++) {
         const ig_joint_desc *j = &d->joints[i];
@@ -466,9 +560,7 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
         mat3_tmul_d(prev_align, rf, t);
         mat3_mul_d(t, aligns[i], fr);
         mat3_tvec_d(prev_align, j->origin_xyz_m, fp);
-        for (uint32_t k = 0u; k < 9u; k++) {
-            tmp.fixed_rot[i][k] = (ig_real)fr[k];
-        }
+        store_fixed_rot_d(&tmp, i, fr);
         for (uint32_t k = 0u; k < 3u; k++) {
             tmp.fixed_pos_m[i][k] = (ig_real)fp[k];
         }
@@ -565,18 +657,6 @@ static void rot_vec(const ig_real r[9], const ig_real v[3], ig_real out[3])
     out[2] = (r[6] * v[0]) + (r[7] * v[1]) + (r[8] * v[2]);
 }
 
-static void rot_mul(const ig_real a[9], const ig_real b[9], ig_real out[9])
-{
-    for (uint32_t r = 0u; r < 3u; r++) {
-        const ig_real a0 = a[(r * 3u) + 0u];
-        const ig_real a1 = a[(r * 3u) + 1u];
-        const ig_real a2 = a[(r * 3u) + 2u];
-        out[(r * 3u) + 0u] = (a0 * b[0]) + (a1 * b[3]) + (a2 * b[6]);
-        out[(r * 3u) + 1u] = (a0 * b[1]) + (a1 * b[4]) + (a2 * b[7]);
-        out[(r * 3u) + 2u] = (a0 * b[2]) + (a1 * b[5]) + (a2 * b[8]);
-    }
-}
-
 /* Symmetric 3x3 stored as xx yy zz xy xz yz. */
 #define S_XX 0u
 #define S_YY 1u
@@ -607,6 +687,14 @@ static void world_inertia6(const ig_real r[9], const ig_real i6[6], ig_real o6[6
     o6[S_YZ] = (t[3] * r[6]) + (t[4] * r[7]) + (t[5] * r[8]);
 }
 
+/* A zero the compiler cannot treat as a constant: runs of stores of it stay
+ * plain stores. (GCC turns runs of constant-zero stores into memset calls,
+ * and the MCU runtime's memset is a byte loop, about 4x slower.) */
+static const volatile ig_real k_store_zero = IG_R(0.0);
+
+static const ig_real k_identity[9] = {ONE, ZERO, ZERO, ZERO, ONE, ZERO, ZERO, ZERO, ONE};
+static const ig_real k_origin[3] = {ZERO, ZERO, ZERO};
+
 ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state *s)
 {
     if ((m == NULL) || (q == NULL) || (s == NULL)) {
@@ -619,76 +707,128 @@ ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state
         return IG_E_ARG;
     }
     for (uint32_t i = 0u; i < n; i++) {
-        if (!IG_SFX(ig_isfinite)(q[i])) {
-            return IG_E_NONFINITE;
-        }
-        if ((q[i] < m->pos_min[i]) || (q[i] > m->pos_max[i])) {
-            return IG_E_RANGE;
+        /* one test catches NaN, infinities and the range; then classify */
+        const ig_real qi = q[i];
+        if (!((qi >= m->pos_min[i]) && (qi <= m->pos_max[i]))) {
+            return IG_SFX(ig_isfinite)(qi) ? IG_E_RANGE : IG_E_NONFINITE;
         }
     }
-    /* All work goes into a local state, copied out once at the end: stores
-     * into a local cannot alias the model, so the compiler keeps the model
-     * data in registers (about 2x faster than writing through s). */
-    rbd_state w = {0}; /* entries beyond the model's counts stay zero: a deterministic state */
-    w.n_joints = m->n_joints;
-    w.n_points = m->n_points;
+    /* Results go straight into *s, each entry written once, entries beyond
+     * the model's counts as zeros (a deterministic state); no local copy of
+     * the whole state and no clearing of it first (on the MCU a struct-sized
+     * memset/memcpy cost more than the evaluation itself). */
+    const ig_real zero = k_store_zero;
+    s->n_joints = m->n_joints;
+    s->n_points = m->n_points;
 
-    /* forward kinematics of the aligned link frames: R_i = R_{i-1} F_i Rz(q_i) */
+    /* forward kinematics of the aligned link frames: R_i = R_{i-1} F_i Rz(q_i),
+     * o_i = o_{i-1} + R_{i-1} p_i; one sincos per joint, kept for the CRBA */
+    ig_real cq[IG_MAX_JOINTS];
+    ig_real sq[IG_MAX_JOINTS];
     for (uint32_t i = 0u; i < n; i++) {
-        const ig_real *f = m->fixed_rot[i];
+        const ig_real *rp = (i == 0u) ? k_identity : s->link_rot[i - 1u];
+        const ig_real *pp = (i == 0u) ? k_origin : s->link_pos_m[i - 1u];
         const ig_real *fp = m->fixed_pos_m[i];
-        ig_real b[9];
-        ig_real *r = w.link_rot[i];
-        ig_real *p = w.link_pos_m[i];
-        if (i == 0u) {
-            for (uint32_t k = 0u; k < 9u; k++) {
-                b[k] = f[k];
-            }
-            p[0] = fp[0];
-            p[1] = fp[1];
-            p[2] = fp[2];
+        ig_real *r = s->link_rot[i];
+        ig_real *p = s->link_pos_m[i];
+        ig_real ox = pp[0] + (rp[0] * fp[0]) + (rp[1] * fp[1]) + (rp[2] * fp[2]);
+        ig_real oy = pp[1] + (rp[3] * fp[0]) + (rp[4] * fp[1]) + (rp[5] * fp[2]);
+        ig_real oz = pp[2] + (rp[6] * fp[0]) + (rp[7] * fp[1]) + (rp[8] * fp[2]);
+        /* B = R_{i-1} F_i by columns (bXc: row X, column c). A signed
+         * permutation F re-indexes and flips columns of R_{i-1}: the same
+         * values as the product, whose other terms are exact zeros. */
+        ig_real b00;
+        ig_real b10;
+        ig_real b20;
+        ig_real b01;
+        ig_real b11;
+        ig_real b21;
+        ig_real b02;
+        ig_real b12;
+        ig_real b22;
+        if (m->fixed_is_perm[i]) {
+            const uint32_t k0 = (uint32_t)m->perm_col[i][0];
+            const uint32_t k1 = (uint32_t)m->perm_col[i][1];
+            const uint32_t k2 = (uint32_t)m->perm_col[i][2];
+            const ig_real g0 = m->perm_col_sign[i][0];
+            const ig_real g1 = m->perm_col_sign[i][1];
+            const ig_real g2 = m->perm_col_sign[i][2];
+            b00 = g0 * rp[k0];
+            b10 = g0 * rp[3u + k0];
+            b20 = g0 * rp[6u + k0];
+            b01 = g1 * rp[k1];
+            b11 = g1 * rp[3u + k1];
+            b21 = g1 * rp[6u + k1];
+            b02 = g2 * rp[k2];
+            b12 = g2 * rp[3u + k2];
+            b22 = g2 * rp[6u + k2];
         } else {
-            const ig_real *rp = w.link_rot[i - 1u];
-            const ig_real *pp = w.link_pos_m[i - 1u];
-            rot_mul(rp, f, b);
-            p[0] = pp[0] + (rp[0] * fp[0]) + (rp[1] * fp[1]) + (rp[2] * fp[2]);
-            p[1] = pp[1] + (rp[3] * fp[0]) + (rp[4] * fp[1]) + (rp[5] * fp[2]);
-            p[2] = pp[2] + (rp[6] * fp[0]) + (rp[7] * fp[1]) + (rp[8] * fp[2]);
+            const ig_real *f = m->fixed_rot[i];
+            b00 = (rp[0] * f[0]) + (rp[1] * f[3]) + (rp[2] * f[6]);
+            b10 = (rp[3] * f[0]) + (rp[4] * f[3]) + (rp[5] * f[6]);
+            b20 = (rp[6] * f[0]) + (rp[7] * f[3]) + (rp[8] * f[6]);
+            b01 = (rp[0] * f[1]) + (rp[1] * f[4]) + (rp[2] * f[7]);
+            b11 = (rp[3] * f[1]) + (rp[4] * f[4]) + (rp[5] * f[7]);
+            b21 = (rp[6] * f[1]) + (rp[7] * f[4]) + (rp[8] * f[7]);
+            b02 = (rp[0] * f[2]) + (rp[1] * f[5]) + (rp[2] * f[8]);
+            b12 = (rp[3] * f[2]) + (rp[4] * f[5]) + (rp[5] * f[8]);
+            b22 = (rp[6] * f[2]) + (rp[7] * f[5]) + (rp[8] * f[8]);
         }
+        ig_real cs = ONE;
+        ig_real sn = ZERO;
         if (m->joint_is_prismatic[i]) {
-            for (uint32_t k = 0u; k < 9u; k++) {
-                r[k] = b[k];
-            }
-            p[0] += q[i] * b[2];
-            p[1] += q[i] * b[5];
-            p[2] += q[i] * b[8];
+            /* the frame slides along its axis (column 2 of B) */
+            const ig_real qi = q[i];
+            ox += qi * b02;
+            oy += qi * b12;
+            oz += qi * b22;
+            r[0] = b00;
+            r[1] = b01;
+            r[3] = b10;
+            r[4] = b11;
+            r[6] = b20;
+            r[7] = b21;
         } else {
-            ig_real sn;
-            ig_real cs;
             IG_SFX(ig_sincos)(q[i], &sn, &cs);
             /* B Rz(q): columns 0 and 1 turn, column 2 (the axis) stays */
-            r[0] = (cs * b[0]) + (sn * b[1]);
-            r[1] = (cs * b[1]) - (sn * b[0]);
-            r[2] = b[2];
-            r[3] = (cs * b[3]) + (sn * b[4]);
-            r[4] = (cs * b[4]) - (sn * b[3]);
-            r[5] = b[5];
-            r[6] = (cs * b[6]) + (sn * b[7]);
-            r[7] = (cs * b[7]) - (sn * b[6]);
-            r[8] = b[8];
+            r[0] = (cs * b00) + (sn * b01);
+            r[1] = (cs * b01) - (sn * b00);
+            r[3] = (cs * b10) + (sn * b11);
+            r[4] = (cs * b11) - (sn * b10);
+            r[6] = (cs * b20) + (sn * b21);
+            r[7] = (cs * b21) - (sn * b20);
         }
-        w.joint_axis[i][0] = r[2];
-        w.joint_axis[i][1] = r[5];
-        w.joint_axis[i][2] = r[8];
+        cq[i] = cs;
+        sq[i] = sn;
+        r[2] = b02;
+        r[5] = b12;
+        r[8] = b22;
+        p[0] = ox;
+        p[1] = oy;
+        p[2] = oz;
+        s->joint_axis[i][0] = b02;
+        s->joint_axis[i][1] = b12;
+        s->joint_axis[i][2] = b22;
     }
+    for (uint32_t i = n; i < (uint32_t)IG_MAX_JOINTS; i++) {
+        for (uint32_t k = 0u; k < 9u; k++) {
+            s->link_rot[i][k] = zero;
+        }
+        for (uint32_t k = 0u; k < 3u; k++) {
+            s->link_pos_m[i][k] = zero;
+            s->joint_axis[i][k] = zero;
+        }
+    }
+    /* P = o_{n-1}, the reference point below */
+    const ig_real *rl = s->link_rot[n - 1u];
+    const ig_real px = s->link_pos_m[n - 1u][0];
+    const ig_real py = s->link_pos_m[n - 1u][1];
+    const ig_real pz = s->link_pos_m[n - 1u][2];
     {
-        const ig_real *rl = w.link_rot[n - 1u];
-        const ig_real *pl = w.link_pos_m[n - 1u];
-        ig_real dp[3];
-        rot_vec(rl, m->flange_pos_m, dp);
-        w.flange_pos_m[0] = pl[0] + dp[0];
-        w.flange_pos_m[1] = pl[1] + dp[1];
-        w.flange_pos_m[2] = pl[2] + dp[2];
+        const ig_real *fl = m->flange_pos_m;
+        s->flange_pos_m[0] = px + ((rl[0] * fl[0]) + (rl[1] * fl[1]) + (rl[2] * fl[2]));
+        s->flange_pos_m[1] = py + ((rl[3] * fl[0]) + (rl[4] * fl[1]) + (rl[5] * fl[2]));
+        s->flange_pos_m[2] = pz + ((rl[6] * fl[0]) + (rl[7] * fl[1]) + (rl[8] * fl[2]));
     }
 
     /* Each joint's motion as a spatial vector at the reference point
@@ -700,160 +840,247 @@ ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state
      * entries are small (float accuracy). */
     ig_real sw[IG_MAX_JOINTS][3];
     ig_real sv[IG_MAX_JOINTS][3];
-    const ig_real px = w.link_pos_m[n - 1u][0];
-    const ig_real py = w.link_pos_m[n - 1u][1];
-    const ig_real pz = w.link_pos_m[n - 1u][2];
     for (uint32_t i = 0u; i < n; i++) {
-        const ig_real *z = w.joint_axis[i];
+        const ig_real *z = s->joint_axis[i];
+        const ig_real zx = z[0];
+        const ig_real zy = z[1];
+        const ig_real zz = z[2];
         if (m->joint_is_prismatic[i]) {
             sw[i][0] = ZERO;
             sw[i][1] = ZERO;
             sw[i][2] = ZERO;
-            sv[i][0] = z[0];
-            sv[i][1] = z[1];
-            sv[i][2] = z[2];
+            sv[i][0] = zx;
+            sv[i][1] = zy;
+            sv[i][2] = zz;
         } else {
-            const ig_real rx = w.link_pos_m[i][0] - px;
-            const ig_real ry = w.link_pos_m[i][1] - py;
-            const ig_real rz = w.link_pos_m[i][2] - pz;
-            sw[i][0] = z[0];
-            sw[i][1] = z[1];
-            sw[i][2] = z[2];
-            sv[i][0] = (ry * z[2]) - (rz * z[1]);
-            sv[i][1] = (rz * z[0]) - (rx * z[2]);
-            sv[i][2] = (rx * z[1]) - (ry * z[0]);
+            const ig_real rx = s->link_pos_m[i][0] - px;
+            const ig_real ry = s->link_pos_m[i][1] - py;
+            const ig_real rz = s->link_pos_m[i][2] - pz;
+            sw[i][0] = zx;
+            sw[i][1] = zy;
+            sw[i][2] = zz;
+            sv[i][0] = (ry * zz) - (rz * zy);
+            sv[i][1] = (rz * zx) - (rx * zz);
+            sv[i][2] = (rx * zy) - (ry * zx);
         }
     }
 
-    /* monitored points and their linear Jacobians (columns j <= link) */
-    for (uint32_t pt = 0u; pt < np; pt++) {
-        const uint32_t k = (uint32_t)m->point_link[pt];
-        ig_real dp[3];
-        ig_real x[3];
-        rot_vec(w.link_rot[k], m->point_offset_m[pt], dp);
-        x[0] = w.link_pos_m[k][0] + dp[0];
-        x[1] = w.link_pos_m[k][1] + dp[1];
-        x[2] = w.link_pos_m[k][2] + dp[2];
-        w.point_pos_m[pt][0] = x[0];
-        w.point_pos_m[pt][1] = x[1];
-        w.point_pos_m[pt][2] = x[2];
-        w.point_link[pt] = (uint8_t)k;
-        /* column j: sw_j x (x - P) + sv_j for the joints that move the point */
-        const ig_real rx = x[0] - px;
-        const ig_real ry = x[1] - py;
-        const ig_real rz = x[2] - pz;
-        for (uint32_t j = 0u; j <= k; j++) {
-            const ig_real *a = sw[j];
-            w.point_jv[pt][0][j] = ((a[1] * rz) - (a[2] * ry)) + sv[j][0];
-            w.point_jv[pt][1][j] = ((a[2] * rx) - (a[0] * rz)) + sv[j][1];
-            w.point_jv[pt][2][j] = ((a[0] * ry) - (a[1] * rx)) + sv[j][2];
+    /* monitored points and their linear Jacobians (columns j <= link; the
+     * other columns and unused points written as 0) */
+    for (uint32_t pt = 0u; pt < (uint32_t)IG_MAX_POINTS; pt++) {
+        ig_real *j0 = s->point_jv[pt][0];
+        ig_real *j1 = s->point_jv[pt][1];
+        ig_real *j2 = s->point_jv[pt][2];
+        uint32_t first_zero = 0u;
+        if (pt < np) {
+            const uint32_t k = (uint32_t)m->point_link[pt];
+            const ig_real *rk = s->link_rot[k];
+            const ig_real *ok = s->link_pos_m[k];
+            const ig_real *off = m->point_offset_m[pt];
+            const ig_real x0 = ok[0] + ((rk[0] * off[0]) + (rk[1] * off[1]) + (rk[2] * off[2]));
+            const ig_real x1 = ok[1] + ((rk[3] * off[0]) + (rk[4] * off[1]) + (rk[5] * off[2]));
+            const ig_real x2 = ok[2] + ((rk[6] * off[0]) + (rk[7] * off[1]) + (rk[8] * off[2]));
+            s->point_pos_m[pt][0] = x0;
+            s->point_pos_m[pt][1] = x1;
+            s->point_pos_m[pt][2] = x2;
+            s->point_link[pt] = (uint8_t)k;
+            /* column j: sw_j x (x - P) + sv_j for the joints that move the point */
+            const ig_real rx = x0 - px;
+            const ig_real ry = x1 - py;
+            const ig_real rz = x2 - pz;
+            for (uint32_t j = 0u; j <= k; j++) {
+                const ig_real *a = sw[j];
+                const ig_real *b = sv[j];
+                j0[j] = ((a[1] * rz) - (a[2] * ry)) + b[0];
+                j1[j] = ((a[2] * rx) - (a[0] * rz)) + b[1];
+                j2[j] = ((a[0] * ry) - (a[1] * rx)) + b[2];
+            }
+            first_zero = k + 1u;
+        } else {
+            s->point_pos_m[pt][0] = zero;
+            s->point_pos_m[pt][1] = zero;
+            s->point_pos_m[pt][2] = zero;
+            s->point_link[pt] = 0u;
         }
-        for (uint32_t j = k + 1u; j < n; j++) {
-            w.point_jv[pt][0][j] = ZERO;
-            w.point_jv[pt][1][j] = ZERO;
-            w.point_jv[pt][2][j] = ZERO;
+        for (uint32_t j = first_zero; j < (uint32_t)IG_MAX_JOINTS; j++) {
+            j0[j] = zero;
+            j1[j] = zero;
+            j2[j] = zero;
         }
     }
 
-    /* CRBA: composite of links j..n-1 about o_j (mass, first moment
-     * h = sum m (x - o_j), rotational inertia ci), built backwards */
-    ig_real c_mass = ZERO;
-    ig_real hx = ZERO;
-    ig_real hy = ZERO;
-    ig_real hz = ZERO;
-    ig_real ci[6] = {ZERO, ZERO, ZERO, ZERO, ZERO, ZERO};
+    /* CRBA in the link frames (Featherstone 2008, ch. 6): the composite of
+     * links j..n-1 as mass cm, first moment h = sum m (x - o_j) and
+     * rotational inertia c about o_j, in frame j, built backwards: the
+     * composite of j+1..n-1 is turned into frame j (E = F_{j+1} Rz(q_{j+1}):
+     * a turn about z, then a signed permutation or a general rotation), its
+     * reference point moved from o_{j+1} to o_j, and link j's own inertia
+     * about o_j (precomputed) added. About o_j, the diagonal entries - the
+     * small wrist inertias - are not differences of large numbers (float
+     * accuracy). */
+    ig_real cm = ZERO;
+    ig_real h0 = ZERO;
+    ig_real h1 = ZERO;
+    ig_real h2 = ZERO;
+    ig_real cxx = ZERO;
+    ig_real cyy = ZERO;
+    ig_real czz = ZERO;
+    ig_real cxy = ZERO;
+    ig_real cxz = ZERO;
+    ig_real cyz = ZERO;
     for (uint32_t jj = n; jj > 0u; jj--) {
         const uint32_t j = jj - 1u;
-        const ig_real *o = w.link_pos_m[j];
-        if ((j + 1u) < n) {
-            /* shift from A = o_{j+1} to B = o_j, r = B - A:
-             * I_B = I_A + (m|r|^2 - 2 h.r) E + h r^T + r h^T - m r r^T, h_B = h_A - m r */
-            const ig_real *oa = w.link_pos_m[j + 1u];
-            const ig_real rx = o[0] - oa[0];
-            const ig_real ry = o[1] - oa[1];
-            const ig_real rz = o[2] - oa[2];
-            const ig_real mrx = c_mass * rx;
-            const ig_real mry = c_mass * ry;
-            const ig_real mrz = c_mass * rz;
-            const ig_real diag = (mrx * rx) + (mry * ry) + (mrz * rz) - (IG_R(2.0) * ((hx * rx) + (hy * ry) + (hz * rz)));
-            ci[S_XX] += diag + (IG_R(2.0) * hx * rx) - (mrx * rx);
-            ci[S_YY] += diag + (IG_R(2.0) * hy * ry) - (mry * ry);
-            ci[S_ZZ] += diag + (IG_R(2.0) * hz * rz) - (mrz * rz);
-            ci[S_XY] += (hx * ry) + (rx * hy) - (mrx * ry);
-            ci[S_XZ] += (hx * rz) + (rx * hz) - (mrx * rz);
-            ci[S_YZ] += (hy * rz) + (ry * hz) - (mry * rz);
-            hx -= mrx;
-            hy -= mry;
-            hz -= mrz;
+        if (jj < n) {
+            const uint32_t k = jj; /* the child joint, j + 1 */
+            const ig_real c = cq[k];
+            const ig_real sn = sq[k];
+            /* Rz h, Rz C Rz^T; the diagonal as sums of non-negative parts
+             * where C is nearly diagonal */
+            ig_real hr[3];
+            ig_real cr[6];
+            hr[0] = (c * h0) - (sn * h1);
+            hr[1] = (sn * h0) + (c * h1);
+            hr[2] = h2;
+            const ig_real cc = c * c;
+            const ig_real ss = sn * sn;
+            const ig_real cs = c * sn;
+            const ig_real t = IG_R(2.0) * cs * cxy;
+            cr[S_XX] = ((cc * cxx) - t) + (ss * cyy);
+            cr[S_YY] = ((ss * cxx) + t) + (cc * cyy);
+            cr[S_ZZ] = czz;
+            cr[S_XY] = (cs * (cxx - cyy)) + ((cc - ss) * cxy);
+            cr[S_XZ] = (c * cxz) - (sn * cyz);
+            cr[S_YZ] = (sn * cxz) + (c * cyz);
+            /* then F_k: F v, F C F^T */
+            if (m->fixed_is_perm[k]) {
+                const uint8_t *pv = m->perm_row[k];
+                const ig_real *gv = m->perm_row_sign[k];
+                const uint8_t *ps = m->perm_sym_src[k];
+                const ig_real *gs = m->perm_sym_sign[k];
+                h0 = gv[0] * hr[pv[0]];
+                h1 = gv[1] * hr[pv[1]];
+                h2 = gv[2] * hr[pv[2]];
+                cxx = cr[ps[0]];
+                cyy = cr[ps[1]];
+                czz = cr[ps[2]];
+                cxy = gs[3] * cr[ps[3]];
+                cxz = gs[4] * cr[ps[4]];
+                cyz = gs[5] * cr[ps[5]];
+            } else {
+                ig_real ho[3];
+                ig_real co[6];
+                rot_vec(m->fixed_rot[k], hr, ho);
+                world_inertia6(m->fixed_rot[k], cr, co);
+                h0 = ho[0];
+                h1 = ho[1];
+                h2 = ho[2];
+                cxx = co[S_XX];
+                cyy = co[S_YY];
+                czz = co[S_ZZ];
+                cxy = co[S_XY];
+                cxz = co[S_XZ];
+                cyz = co[S_YZ];
+            }
+            /* a = o_k - o_j in frame j (a prismatic joint k slides o_k along
+             * F_k e_z); C_j = C_k + m (|a|^2 E - a a^T) + 2 (h.a) E - (h a^T + a h^T),
+             * h_j = h_k + m a */
+            const ig_real *fp = m->fixed_pos_m[k];
+            ig_real ax = fp[0];
+            ig_real ay = fp[1];
+            ig_real az = fp[2];
+            if (m->joint_is_prismatic[k]) {
+                const ig_real qk = q[k];
+                ax += qk * m->fixed_rot[k][2];
+                ay += qk * m->fixed_rot[k][5];
+                az += qk * m->fixed_rot[k][8];
+            }
+            const ig_real m_ax = cm * ax;
+            const ig_real m_ay = cm * ay;
+            const ig_real m_az = cm * az;
+            const ig_real hax = h0 * ax;
+            const ig_real hay = h1 * ay;
+            const ig_real haz = h2 * az;
+            cxx += ((m_ay * ay) + (m_az * az)) + (IG_R(2.0) * (hay + haz));
+            cyy += ((m_ax * ax) + (m_az * az)) + (IG_R(2.0) * (hax + haz));
+            czz += ((m_ax * ax) + (m_ay * ay)) + (IG_R(2.0) * (hax + hay));
+            cxy -= (m_ax * ay) + ((h0 * ay) + (h1 * ax));
+            cxz -= (m_ax * az) + ((h0 * az) + (h2 * ax));
+            cyz -= (m_ay * az) + ((h1 * az) + (h2 * ay));
+            h0 += m_ax;
+            h1 += m_ay;
+            h2 += m_az;
         }
-        /* add link j itself: rotational inertia about its COM plus m (|d|^2 E - d d^T) */
+        /* link j itself, about o_j */
         {
-            const ig_real mj = m->link_mass_kg[j];
-            ig_real d[3];
-            ig_real iw[6];
-            rot_vec(w.link_rot[j], m->link_com_m[j], d); /* COM - o_j */
-            world_inertia6(w.link_rot[j], m->link_inertia_kgm2[j], iw);
-            const ig_real mdx = mj * d[0];
-            const ig_real mdy = mj * d[1];
-            const ig_real mdz = mj * d[2];
-            const ig_real xx = mdx * d[0];
-            const ig_real yy = mdy * d[1];
-            const ig_real zz = mdz * d[2];
-            ci[S_XX] += iw[S_XX] + yy + zz;
-            ci[S_YY] += iw[S_YY] + xx + zz;
-            ci[S_ZZ] += iw[S_ZZ] + xx + yy;
-            ci[S_XY] += iw[S_XY] - (mdx * d[1]);
-            ci[S_XZ] += iw[S_XZ] - (mdx * d[2]);
-            ci[S_YZ] += iw[S_YZ] - (mdy * d[2]);
-            c_mass += mj;
-            hx += mdx;
-            hy += mdy;
-            hz += mdz;
+            const ig_real *io = m->link_inertia_o_kgm2[j];
+            const ig_real *mc = m->link_moment_kgm[j];
+            cxx += io[S_XX];
+            cyy += io[S_YY];
+            czz += io[S_ZZ];
+            cxy += io[S_XY];
+            cxz += io[S_XZ];
+            cyz += io[S_YZ];
+            h0 += mc[0];
+            h1 += mc[1];
+            h2 += mc[2];
+            cm += m->link_mass_kg[j];
         }
-        /* column j: linear momentum and angular momentum about o_j of the
-         * composite for a unit rate of joint j */
-        const ig_real zx = w.joint_axis[j][0];
-        const ig_real zy = w.joint_axis[j][1];
-        const ig_real zz2 = w.joint_axis[j][2];
-        ig_real lx;
-        ig_real ly;
-        ig_real lz;
-        ig_real ax;
-        ig_real ay;
-        ig_real az;
+        /* column j: angular momentum about o_j (aw) and linear momentum
+         * (lw) of the composite for a unit rate of joint j, in the base
+         * frame (R_j times the frame-j vectors) */
+        const ig_real *rj = s->link_rot[j];
+        ig_real awx;
+        ig_real awy;
+        ig_real awz;
+        ig_real lwx;
+        ig_real lwy;
+        ig_real lwz;
         ig_real mjj;
         if (m->joint_is_prismatic[j]) {
-            lx = c_mass * zx;
-            ly = c_mass * zy;
-            lz = c_mass * zz2;
-            ax = (hy * zz2) - (hz * zy);
-            ay = (hz * zx) - (hx * zz2);
-            az = (hx * zy) - (hy * zx);
-            mjj = c_mass;
+            /* angular h x e_z = (h1, -h0, 0), linear cm e_z */
+            awx = (rj[0] * h1) - (rj[1] * h0);
+            awy = (rj[3] * h1) - (rj[4] * h0);
+            awz = (rj[6] * h1) - (rj[7] * h0);
+            lwx = rj[2] * cm;
+            lwy = rj[5] * cm;
+            lwz = rj[8] * cm;
+            mjj = cm;
         } else {
-            lx = (zy * hz) - (zz2 * hy);
-            ly = (zz2 * hx) - (zx * hz);
-            lz = (zx * hy) - (zy * hx);
-            ax = (ci[S_XX] * zx) + (ci[S_XY] * zy) + (ci[S_XZ] * zz2);
-            ay = (ci[S_XY] * zx) + (ci[S_YY] * zy) + (ci[S_YZ] * zz2);
-            az = (ci[S_XZ] * zx) + (ci[S_YZ] * zy) + (ci[S_ZZ] * zz2);
-            mjj = (zx * ax) + (zy * ay) + (zz2 * az);
+            /* angular C e_z, linear e_z x h = (-h1, h0, 0) */
+            awx = (rj[0] * cxz) + (rj[1] * cyz) + (rj[2] * czz);
+            awy = (rj[3] * cxz) + (rj[4] * cyz) + (rj[5] * czz);
+            awz = (rj[6] * cxz) + (rj[7] * cyz) + (rj[8] * czz);
+            lwx = (rj[1] * h0) - (rj[0] * h1);
+            lwy = (rj[4] * h0) - (rj[3] * h1);
+            lwz = (rj[7] * h0) - (rj[6] * h1);
+            mjj = czz;
         }
-        w.mass_matrix[j][j] = mjj + m->rotor_inertia_kgm2[j];
+        s->mass_matrix[j][j] = mjj + m->rotor_inertia_kgm2[j];
         /* Off-diagonal entries, i < j: M_ij = S_i . F_j, the motion of
          * joint i against the composite's momentum at P: the angular
          * momentum about P is n = ang + (o_j - P) x lin. */
-        const ig_real rjx = o[0] - px;
-        const ig_real rjy = o[1] - py;
-        const ig_real rjz = o[2] - pz;
-        const ig_real nx = ax + ((rjy * lz) - (rjz * ly));
-        const ig_real ny = ay + ((rjz * lx) - (rjx * lz));
-        const ig_real nz = az + ((rjx * ly) - (rjy * lx));
+        const ig_real rjx = s->link_pos_m[j][0] - px;
+        const ig_real rjy = s->link_pos_m[j][1] - py;
+        const ig_real rjz = s->link_pos_m[j][2] - pz;
+        const ig_real nx = awx + ((rjy * lwz) - (rjz * lwy));
+        const ig_real ny = awy + ((rjz * lwx) - (rjx * lwz));
+        const ig_real nz = awz + ((rjx * lwy) - (rjy * lwx));
+        ig_real *mrow = s->mass_matrix[j];
         for (uint32_t i = 0u; i < j; i++) {
-            const ig_real v = (sw[i][0] * nx) + (sw[i][1] * ny) + (sw[i][2] * nz) + (sv[i][0] * lx) +
-                              (sv[i][1] * ly) + (sv[i][2] * lz);
-            w.mass_matrix[i][j] = v;
-            w.mass_matrix[j][i] = v;
+            const ig_real *a = sw[i];
+            const ig_real *b = sv[i];
+            const ig_real v = (a[0] * nx) + (a[1] * ny) + (a[2] * nz) + (b[0] * lwx) + (b[1] * lwy) + (b[2] * lwz);
+            s->mass_matrix[i][j] = v;
+            mrow[i] = v;
+        }
+    }
+    /* rows and columns beyond n: zero */
+    for (uint32_t i = n; i < (uint32_t)IG_MAX_JOINTS; i++) {
+        for (uint32_t k = 0u; k < (uint32_t)IG_MAX_JOINTS; k++) {
+            s->mass_matrix[i][k] = zero;
+            s->mass_matrix[k][i] = zero;
+            s->chol_u[i][k] = zero;
+            s->chol_u[k][i] = zero;
         }
     }
 
@@ -862,57 +1089,65 @@ ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state
      * the solves below only touch the joints that move the point. A bad
      * pivot is recorded, replaced by 1 and the work continues (fixed cost). */
     bool pd = true;
-    ig_real inv_diag[IG_MAX_JOINTS] = {ONE, ONE, ONE, ONE, ONE, ONE, ONE};
+    ig_real inv_diag[IG_MAX_JOINTS];
     for (uint32_t jj = n; jj > 0u; jj--) {
         const uint32_t j = jj - 1u;
-        ig_real d = w.mass_matrix[j][j];
-        for (uint32_t k = j + 1u; k < n; k++) {
-            d -= w.chol_u[j][k] * w.chol_u[j][k];
+        ig_real *uj = s->chol_u[j];
+        const ig_real mjj = s->mass_matrix[j][j];
+        ig_real d = mjj;
+        for (uint32_t k = jj; k < n; k++) {
+            d -= uj[k] * uj[k];
         }
-        if (!(d > (PIVOT_REL * w.mass_matrix[j][j])) || !(d > ZERO)) {
+        if (!(d > (PIVOT_REL * mjj)) || !(d > ZERO)) {
             pd = false;
             d = ONE;
         }
         const ig_real l = IG_SFX(ig_sqrt)(d);
         const ig_real inv = ONE / l;
-        w.chol_u[j][j] = l;
+        uj[j] = l;
         inv_diag[j] = inv;
         for (uint32_t i = 0u; i < j; i++) {
-            ig_real v = w.mass_matrix[i][j];
-            for (uint32_t k = j + 1u; k < n; k++) {
-                v -= w.chol_u[i][k] * w.chol_u[j][k];
+            ig_real *ui = s->chol_u[i];
+            ig_real v = s->mass_matrix[i][j];
+            for (uint32_t k = jj; k < n; k++) {
+                v -= ui[k] * uj[k];
             }
-            w.chol_u[i][j] = v * inv;
-            w.chol_u[j][i] = ZERO;
+            ui[j] = v * inv;
+            uj[i] = zero;
         }
     }
 
     /* Lambda_v^-1 = Y^T Y, U Y = J^T, rows 0..k (the rest are zero) */
-    for (uint32_t pt = 0u; pt < np; pt++) {
-        const uint32_t k = (uint32_t)m->point_link[pt];
+    for (uint32_t pt = 0u; pt < (uint32_t)IG_MAX_POINTS; pt++) {
         ig_real y0[IG_MAX_JOINTS];
         ig_real y1[IG_MAX_JOINTS];
         ig_real y2[IG_MAX_JOINTS];
-        ig_real xx = ZERO;
-        ig_real yy = ZERO;
-        ig_real zz = ZERO;
-        ig_real xy = ZERO;
-        ig_real xz = ZERO;
-        ig_real yz = ZERO;
-        for (uint32_t ii = k + 1u; ii > 0u; ii--) {
+        ig_real xx = zero;
+        ig_real yy = zero;
+        ig_real zz = zero;
+        ig_real xy = zero;
+        ig_real xz = zero;
+        ig_real yz = zero;
+        const uint32_t rows = (pt < np) ? ((uint32_t)s->point_link[pt] + 1u) : 0u;
+        const ig_real *j0 = s->point_jv[pt][0];
+        const ig_real *j1 = s->point_jv[pt][1];
+        const ig_real *j2 = s->point_jv[pt][2];
+        for (uint32_t ii = rows; ii > 0u; ii--) {
             const uint32_t i = ii - 1u;
-            ig_real v0 = w.point_jv[pt][0][i];
-            ig_real v1 = w.point_jv[pt][1][i];
-            ig_real v2 = w.point_jv[pt][2][i];
-            for (uint32_t l = i + 1u; l <= k; l++) {
-                const ig_real u = w.chol_u[i][l];
+            const ig_real *ui = s->chol_u[i];
+            ig_real v0 = j0[i];
+            ig_real v1 = j1[i];
+            ig_real v2 = j2[i];
+            for (uint32_t l = ii; l < rows; l++) {
+                const ig_real u = ui[l];
                 v0 -= u * y0[l];
                 v1 -= u * y1[l];
                 v2 -= u * y2[l];
             }
-            v0 *= inv_diag[i];
-            v1 *= inv_diag[i];
-            v2 *= inv_diag[i];
+            const ig_real inv = inv_diag[i];
+            v0 *= inv;
+            v1 *= inv;
+            v2 *= inv;
             y0[i] = v0;
             y1[i] = v1;
             y2[i] = v2;
@@ -923,15 +1158,14 @@ ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state
             xz += v0 * v2;
             yz += v1 * v2;
         }
-        w.lambda_inv[pt][S_XX] = xx;
-        w.lambda_inv[pt][S_YY] = yy;
-        w.lambda_inv[pt][S_ZZ] = zz;
-        w.lambda_inv[pt][S_XY] = xy;
-        w.lambda_inv[pt][S_XZ] = xz;
-        w.lambda_inv[pt][S_YZ] = yz;
+        s->lambda_inv[pt][S_XX] = xx;
+        s->lambda_inv[pt][S_YY] = yy;
+        s->lambda_inv[pt][S_ZZ] = zz;
+        s->lambda_inv[pt][S_XY] = xy;
+        s->lambda_inv[pt][S_XZ] = xz;
+        s->lambda_inv[pt][S_YZ] = yz;
     }
-    w.valid = pd;
-    *s = w;
+    s->valid = pd;
     return pd ? IG_OK : IG_E_NOT_PD;
 }
 

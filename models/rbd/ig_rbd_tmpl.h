@@ -10,7 +10,13 @@
  * is the local z axis ("axis-aligned frame": same origin, rotated by a
  * constant); the fixed transforms, centres of mass, inertias and point
  * offsets are re-expressed in those frames once, so one cycle needs no
- * trigonometry of constants and only rotations about z. */
+ * trigonometry of constants and only rotations about z. Where a fixed
+ * rotation is a signed permutation (joint frames turned by multiples of
+ * 90 degrees, as in every shipped arm) it is stored exactly as one and a
+ * cycle applies it by re-indexing (no products); any other rotation takes
+ * the general 3x3 path. The mass matrix is built from each link's inertia
+ * about its joint origin (precomputed) by the composite rigid body
+ * algorithm in the link frames. */
 typedef struct {
     const ig_robot_desc *desc;
     uint8_t n_joints;
@@ -19,9 +25,18 @@ typedef struct {
     bool joint_is_prismatic[IG_MAX_JOINTS];
     IG_TMPL_REAL fixed_rot[IG_MAX_JOINTS][9];  /* aligned parent -> aligned child at q = 0, row-major */
     IG_TMPL_REAL fixed_pos_m[IG_MAX_JOINTS][3];
+    bool fixed_is_perm[IG_MAX_JOINTS];             /* fixed_rot is exactly a signed permutation */
+    uint8_t perm_col[IG_MAX_JOINTS][3];            /* column c of fixed_rot: its nonzero row */
+    IG_TMPL_REAL perm_col_sign[IG_MAX_JOINTS][3];  /* and that entry (+1 or -1) */
+    uint8_t perm_row[IG_MAX_JOINTS][3];            /* row a of fixed_rot: its nonzero column */
+    IG_TMPL_REAL perm_row_sign[IG_MAX_JOINTS][3];  /* and that entry (+1 or -1) */
+    uint8_t perm_sym_src[IG_MAX_JOINTS][6];        /* F S F^T of a symmetric S (xx yy zz xy xz yz): */
+    IG_TMPL_REAL perm_sym_sign[IG_MAX_JOINTS][6];  /* entry e = sign[e] * S[src[e]] */
     IG_TMPL_REAL link_mass_kg[IG_MAX_JOINTS];      /* the last link includes tool + payload */
     IG_TMPL_REAL link_com_m[IG_MAX_JOINTS][3];     /* in the aligned link frame */
     IG_TMPL_REAL link_inertia_kgm2[IG_MAX_JOINTS][6]; /* about the COM, aligned frame, xx yy zz xy xz yz */
+    IG_TMPL_REAL link_inertia_o_kgm2[IG_MAX_JOINTS][6]; /* about the joint origin o_i, aligned frame */
+    IG_TMPL_REAL link_moment_kgm[IG_MAX_JOINTS][3];     /* first moment m * com about o_i, aligned frame */
     IG_TMPL_REAL rotor_inertia_kgm2[IG_MAX_JOINTS];
     IG_TMPL_REAL pos_min[IG_MAX_JOINTS];
     IG_TMPL_REAL pos_max[IG_MAX_JOINTS];

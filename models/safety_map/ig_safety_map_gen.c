@@ -34,12 +34,15 @@
  * checked; the last is heavy_mass_max_kg */
 static const double k_heavy_fractions[] = {0.08, 0.12, 0.18, 0.27, 0.4, 0.6, 0.8, 1.0};
 #define N_HEAVY (sizeof k_heavy_fractions / sizeof k_heavy_fractions[0])
-/* Extra samples in the first speed cell (fractions of its width): a model
- * whose force does not start from zero at contact (the clamped case: the
- * robot's drive pushes until the contact is detected, so the force jumps to
- * the detection threshold at the slightest speed) is far from linear there,
- * and the mid-cell sample alone would miss it. */
-static const double k_first_cell_fractions[] = {1.0 / 512.0, 1.0 / 128.0, 1.0 / 32.0, 1.0 / 8.0};
+/* Extra samples in the first speed cell (fractions of its width, a factor
+ * 2 apart): a model whose force does not start from zero at contact (the
+ * clamped case: the robot's drive pushes until the contact is detected, so
+ * the force climbs steeply to the detection threshold at the slightest
+ * speed, then grows with the speed) is far from linear there, and the
+ * mid-cell sample alone would miss it. (With samples a factor 4 apart a
+ * 20,000-point random check found a point 5 % under the model at 13 mm/s.) */
+static const double k_first_cell_fractions[] = {1.0 / 512.0, 1.0 / 256.0, 1.0 / 128.0, 1.0 / 64.0,
+                                                1.0 / 32.0,  1.0 / 16.0,  1.0 / 8.0,   1.0 / 4.0};
 #define N_FIRST (sizeof k_first_cell_fractions / sizeof k_first_cell_fractions[0])
 
 void ig_map_gen_options_default(ig_map_gen_options *o)

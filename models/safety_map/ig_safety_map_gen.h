@@ -16,8 +16,8 @@
  *     (the lookup's upper-corner rule needs non-decreasing data); every
  *     raised node is counted in the report.
  *  4. Interior samples: the model at the mid speed of every cell at the
- *     grid mass, at 1/512, 1/128, 1/32 and 1/8 of the first speed cell at
- *     the grid mass (where a clamped contact's force jumps to the
+ *     grid mass, at 1/512, 1/256, ..., 1/4 of the first speed cell at the
+ *     grid mass (where a clamped contact's force climbs steeply to the
  *     detection threshold), and at the geometric mid mass and mid speed of
  *     every cell;
  *     where the lookup's interpolant (upper corner in mass, linear in speed)

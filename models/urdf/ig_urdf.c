@@ -558,7 +558,8 @@ static ig_status check_no_xacro(ctx *c)
         }
         for (uint32_t k = 0u; k < el->n_attrs; k++) {
             const ig_urdf_xml_attr *a = &c->doc.attrs[el->first_attr + k];
-            if ((strcmp(a->name, "xmlns:xacro") == 0) || (strncmp(a->name, "xacro:", 6u) == 0)) {
+            const bool xacro_uri = (strncmp(a->name, "xmlns", 5u) == 0) && (strstr(a->value, "wiki/xacro") != NULL);
+            if ((strcmp(a->name, "xmlns:xacro") == 0) || (strncmp(a->name, "xacro:", 6u) == 0) || xacro_uri) {
                 return uerr(c, IG_E_FORMAT, e,
                             "xacro namespace attribute '%s': this is an unexpanded xacro file (run `xacro` on it first)",
                             a->name);

@@ -209,6 +209,20 @@ ig_status ig_urdf_write_c_text(const ig_urdf_robot *r, char **text, size_t *len)
         tb_inertial(&t, &j->link);
         tb_printf(&t, "},\n");
     }
+    /* unused entries spelled out: no partially initialised array (MISRA C:2012 9.3) */
+    static const ig_inertial k_zero_inertial = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    static const double k_zero3[3] = {0.0, 0.0, 0.0};
+    for (uint8_t k = d->n_joints; k < IG_MAX_JOINTS; k++) {
+        tb_printf(&t, "        {NULL, IG_JOINT_REVOLUTE, ");
+        tb_vec(&t, k_zero3, 3u);
+        tb_printf(&t, ", ");
+        tb_vec(&t, k_zero3, 3u);
+        tb_printf(&t, ", ");
+        tb_vec(&t, k_zero3, 3u);
+        tb_printf(&t, ", 0.0, 0.0, 0.0, 0.0, ");
+        tb_inertial(&t, &k_zero_inertial);
+        tb_printf(&t, "}, /* unused (n_joints = %u) */\n", (unsigned)d->n_joints);
+    }
     tb_printf(&t, "    },\n    ");
     tb_vec(&t, d->flange_xyz_m, 3u);
     tb_printf(&t, ", /* flange: the frame of link '");
@@ -231,6 +245,11 @@ ig_status ig_urdf_write_c_text(const ig_urdf_robot *r, char **text, size_t *len)
         tb_printf(&t, "}, /* on URDF link '");
         tb_comment_text(&t, r->point_links[k]);
         tb_printf(&t, "' */\n");
+    }
+    for (uint8_t k = d->n_points; k < IG_MAX_POINTS; k++) {
+        tb_printf(&t, "        {NULL, 0u, ");
+        tb_vec(&t, k_zero3, 3u);
+        tb_printf(&t, ", 0.0}, /* unused (n_points = %u) */\n", (unsigned)d->n_points);
     }
     tb_printf(&t, "    },\n    %s,\n    ", d->has_tool ? "true" : "false");
     tb_inertial(&t, &d->tool);

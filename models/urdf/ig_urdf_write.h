@@ -11,7 +11,10 @@
  * significant digits, so the compiled description equals the in-memory one
  * bit for bit. Strings are escaped (quotes, backslashes, '?' against
  * trigraphs, non-printable bytes as octal); comments carry names with every
- * character outside [A-Za-z0-9 _.,:;()+=/-] replaced by '_'. */
+ * character outside [A-Za-z0-9 _.,:;()+=/-] replaced by '_'. Unused joint and
+ * point entries are written out as zeros (name NULL), so no array is
+ * partially initialised (MISRA C:2012 rule 9.3) and the file passes the
+ * project's cppcheck MISRA gate without a deviation. */
 #ifndef IG_URDF_WRITE_H
 #define IG_URDF_WRITE_H
 

@@ -532,11 +532,14 @@ ig_status ig_urdf_xml_parse(const char *text, size_t len, ig_urdf_xml_doc *doc, 
         }
     }
     if ((p.st == IG_OK) && (p.depth > 0u)) {
-        fail(&p, IG_E_FORMAT, "end of file with <%s> (line %u) still open",
-             doc->elements[p.stack[p.depth - 1u]].name, (unsigned)doc->elements[p.stack[p.depth - 1u]].line);
+        /* reported at the element left open */
+        const ig_urdf_xml_element *open = &doc->elements[p.stack[p.depth - 1u]];
+        fail(&p, IG_E_FORMAT, "end of file with <%s> still open", open->name);
+        p.err_line = open->line;
     }
     if ((p.st == IG_OK) && !p.root_seen) {
         fail(&p, IG_E_FORMAT, "no root element");
+        p.err_line = 0u; /* the whole file: no line applies */
     }
     if (p.st != IG_OK) {
         *err_line = p.err_line;

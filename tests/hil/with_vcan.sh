@@ -19,6 +19,9 @@
 #   WITH_VCAN_TIMEOUT=SECONDS      limit for the whole run (default 1800)
 #   WITH_VCAN_MEM=256M             UML memory
 #   WITH_VCAN_VERBOSE=1            print the UML console log as well
+#   WITH_VCAN_STREAM=1             UML: show CMD's stdout while it runs (through
+#                                  the UML console, which the host reads at once;
+#                                  files on hostfs are written back late)
 # Inside CMD, WITH_VCAN_ENV is "host" or "uml" (which path was taken).
 set -u
 
@@ -142,8 +145,17 @@ set +e
 . "\$W/env.sh" 2>/dev/null
 export WITH_VCAN_ENV=uml
 cd "\$cwd" || fail "cd \$cwd"
-"\${cmd[@]}" >"\$W/stdout" 2>"\$W/stderr" </dev/null
-echo \$? >"\$W/rc.tmp"
+if [ "\${WITH_VCAN_STREAM:-0}" = 1 ]; then
+    echo "with_vcan: stream begins"  >/dev/console
+    set -o pipefail
+    "\${cmd[@]}" 2>"\$W/stderr" </dev/null | "\$BB" tee "\$W/stdout" >/dev/console
+    echo \$? >"\$W/rc.tmp"
+    echo "with_vcan: stream ends" >/dev/console
+    touch "\$W/streamed"
+else
+    "\${cmd[@]}" >"\$W/stdout" 2>"\$W/stderr" </dev/null
+    echo \$? >"\$W/rc.tmp"
+fi
 mv "\$W/rc.tmp" "\$W/rc"
 "\$BB" sync
 "\$BB" poweroff -f
@@ -156,11 +168,18 @@ setsid timeout --kill-after=10 "$tmo" "$uml" mem="$mem" root=/dev/root rootfstyp
     rootflags=/ rw quiet init="$work/init.sh" con=null con0=fd:0,fd:1 \
     </dev/null >"$work/console.log" 2>&1 &
 uml_pid=$!
+tail_pid=""
+if [ "${WITH_VCAN_STREAM:-0}" = 1 ]; then
+    tail -n +1 -F --pid="$uml_pid" "$work/console.log" 2>/dev/null |
+        tr -d '\r' | sed -u -n '/^with_vcan: stream begins/,/^with_vcan: stream ends/{/^with_vcan: stream/d;p}' &
+    tail_pid=$!
+fi
 wait "$uml_pid"
 uml_rc=$?
 uml_pid=""
+[ -n "$tail_pid" ] && wait "$tail_pid" 2>/dev/null
 
-[ -f "$work/stdout" ] && cat "$work/stdout"
+[ -f "$work/stdout" ] && [ ! -f "$work/streamed" ] && cat "$work/stdout"
 [ -f "$work/stderr" ] && cat "$work/stderr" >&2
 if [ "${WITH_VCAN_VERBOSE:-0}" = 1 ]; then
     echo "---- $me: UML console ----" >&2

@@ -22,6 +22,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+/* IG_CHECK_EQ_INT evaluates its arguments twice: calls with side effects
+ * (allocation, commands, file writes) go through this, which evaluates once. */
+#define CHECK_CALL_EQ(call, want)                                                                              \
+    do {                                                                                                       \
+        const long long got_ = (long long)(call);                                                              \
+        (void)ig_test_check_int(got_ == (long long)(want), got_, (long long)(want), "==", __FILE__, __LINE__, \
+                                #call, #want);                                                                 \
+    } while (0)
+
 #define PANDA_URDF "tests/data/urdf/panda.urdf"
 #define N_CONFIGS 2000
 #define TOL 1.0e-9
@@ -126,8 +135,8 @@ static double compare_models(const ig_robot_desc *shipped, const ig_robot_desc *
 {
     static ig_rbd_model_d ms, mu;
     static ig_rbd_state_d ss, su;
-    IG_CHECK_EQ_INT(ig_rbd_model_init_d(&ms, shipped), IG_OK);
-    IG_CHECK_EQ_INT(ig_rbd_model_init_d(&mu, urdf), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_model_init_d(&ms, shipped), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_model_init_d(&mu, urdf), IG_OK);
     IG_CHECK_EQ_U(urdf->n_joints, shipped->n_joints);
     if (ig_test_case_failures() > 0) {
         return INFINITY;
@@ -183,7 +192,7 @@ static void test_panda_mass_matrix_matches_shipped(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
     free(text);
     const ig_robot_desc *ship = ig_robot_find("panda");
     IG_CHECK(ship != NULL);
@@ -211,7 +220,7 @@ static void test_panda_fields_copied_exactly(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
     free(text);
     const ig_robot_desc *s = ig_robot_find("panda");
     if ((ig_test_case_failures() > 0) || (s == NULL)) {
@@ -260,10 +269,10 @@ static void test_ready_pose_check_values(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
     free(text);
-    IG_CHECK_EQ_INT(ig_rbd_model_init_d(&m, &r.desc), IG_OK);
-    IG_CHECK_EQ_INT(ig_rbd_update_d(&m, q, &s), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_model_init_d(&m, &r.desc), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_update_d(&m, q, &s), IG_OK);
     IG_CHECK_NEAR(s.flange_pos_m[0], 0.307, 1e-3);
     IG_CHECK_NEAR(s.flange_pos_m[1], 0.000, 1e-3);
     IG_CHECK_NEAR(s.flange_pos_m[2], 0.590, 1e-3);
@@ -272,10 +281,10 @@ static void test_ready_pose_check_values(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &rh), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &rh), IG_OK);
     free(text);
-    IG_CHECK_EQ_INT(ig_rbd_model_init_d(&m, &rh.desc), IG_OK);
-    IG_CHECK_EQ_INT(ig_rbd_update_d(&m, q, &s), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_model_init_d(&m, &rh.desc), IG_OK);
+    CHECK_CALL_EQ(ig_rbd_update_d(&m, q, &s), IG_OK);
     IG_CHECK_NEAR(s.point_pos_m[0][2], 0.487, 1e-3); /* point 0: "flange" = the TCP link */
 }
 
@@ -288,7 +297,7 @@ static void test_panda_hand_merge_matches_shipped(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &r), IG_OK);
     free(text);
     const ig_robot_desc *ship = ig_robot_find("panda_hand");
     IG_CHECK(ship != NULL);
@@ -347,7 +356,7 @@ static void check_generated_c(const ig_urdf_robot *r)
     snprintf(gen, sizeof gen, "%s/gen.c", dir);
     snprintf(mainc, sizeof mainc, "%s/main.c", dir);
     snprintf(prog, sizeof prog, "%s/prog", dir);
-    IG_CHECK_EQ_INT(ig_urdf_write_c_file(r, gen, msg, sizeof msg), IG_OK);
+    CHECK_CALL_EQ(ig_urdf_write_c_file(r, gen, msg, sizeof msg), IG_OK);
     FILE *f = fopen(mainc, "w");
     IG_CHECK(f != NULL);
     if (f == NULL) {
@@ -370,9 +379,9 @@ static void check_generated_c(const ig_urdf_robot *r)
     }
     snprintf(cmd, sizeof cmd, "cc %s -ffreestanding -nostdlib -O2 -I'%s' -c -o '%s/gen_fs.o' '%s'", flags, cwd, dir,
              gen);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
     snprintf(cmd, sizeof cmd, "'%s'", prog);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
     char *mine = dump_to_string(&r->desc);
     IG_CHECK(mine != NULL);
     if (mine != NULL) {
@@ -380,7 +389,7 @@ static void check_generated_c(const ig_urdf_robot *r)
         free(mine);
     }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
 }
 
 static void test_generated_c_compiles_and_equals_loader(void)
@@ -392,7 +401,7 @@ static void test_generated_c_compiles_and_equals_loader(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, PANDA_URDF, "panda_urdf", &r), IG_OK);
     free(text);
     check_generated_c(&r);
     /* composed flange rpy and a merged, rotated inertial: digits matter */
@@ -401,7 +410,7 @@ static void test_generated_c_compiles_and_equals_loader(void)
     if (text == NULL) {
         return;
     }
-    IG_CHECK_EQ_INT(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &r), IG_OK);
     free(text);
     check_generated_c(&r);
 }
@@ -421,7 +430,7 @@ static void test_generated_c_escapes_hostile_names(void)
         "  <link name=\"l\xc3\xa9\"><inertial><origin xyz=\"0.5 0 0\"/><mass value=\"2\"/>"
         "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>\n"
         "</robot>\n";
-    IG_CHECK_EQ_INT(load_text(text, sizeof text - 1u, "we*/ird \"?\?/.urdf", "hostile", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(text, sizeof text - 1u, "we*/ird \"?\?/.urdf", "hostile", &r), IG_OK);
     if (ig_test_case_failures() == 0) {
         IG_CHECK_STR(r.desc.joints[0].name, "j\"1\\?\?/");
         check_generated_c(&r);
@@ -441,10 +450,10 @@ static void test_generated_c_with_point_options(void)
     memset(&opt, 0, sizeof opt);
     opt.name = "panda_pts";
     opt.n_points = 2u;
-    IG_CHECK_EQ_INT(ig_urdf_parse_point_option("tool:panda_link8:0,0,0.1:0.12", &opt.points[0]), IG_OK);
-    IG_CHECK_EQ_INT(ig_urdf_parse_point_option("forearm:panda_link5:0,0.1,-0.1:0.09", &opt.points[1]), IG_OK);
+    CHECK_CALL_EQ(ig_urdf_parse_point_option("tool:panda_link8:0,0,0.1:0.12", &opt.points[0]), IG_OK);
+    CHECK_CALL_EQ(ig_urdf_parse_point_option("forearm:panda_link5:0,0.1,-0.1:0.09", &opt.points[1]), IG_OK);
     ig_urdf_error err;
-    IG_CHECK_EQ_INT(ig_urdf_parse_mem(text, len, PANDA_URDF, &opt, &r, &err), IG_OK);
+    CHECK_CALL_EQ(ig_urdf_parse_mem(text, len, PANDA_URDF, &opt, &r, &err), IG_OK);
     free(text);
     IG_CHECK_EQ_U(r.desc.n_points, 2u);
     IG_CHECK_EQ_U(r.desc.points[0].link, IG_LINK_FLANGE);
@@ -452,6 +461,37 @@ static void test_generated_c_with_point_options(void)
     IG_CHECK_NEAR(r.desc.points[1].offset_m[1], 0.1, 0.0);
     IG_CHECK_NEAR(r.desc.points[1].radius_m, 0.09, 0.0);
     check_generated_c(&r);
+}
+
+/* The generated file is freestanding C that may join the firmware (e.g.
+ * models/rbd/robots/): it passes the MISRA gate with the gate's own flags
+ * (scripts/check_gates.sh) and no deviation of its own. */
+static void test_generated_c_passes_misra_gate(void)
+{
+    static ig_urdf_robot r;
+    static char out[1 << 16];
+    size_t len = 0u;
+    char *text = panda_hand_text(&len);
+    IG_CHECK(text != NULL);
+    if (text == NULL) {
+        return;
+    }
+    CHECK_CALL_EQ(load_text(text, len, "panda_hand.urdf", "panda_hand_urdf", &r), IG_OK);
+    free(text);
+    char dir[] = "/tmp/ig_urdf_misra_XXXXXX";
+    IG_CHECK(mkdtemp(dir) != NULL);
+    char gen[256], msg[512], cmd[8192];
+    snprintf(gen, sizeof gen, "%s/gen.c", dir);
+    CHECK_CALL_EQ(ig_urdf_write_c_file(&r, gen, msg, sizeof msg), IG_OK);
+    snprintf(cmd, sizeof cmd,
+             "cppcheck --quiet --error-exitcode=1 --addon=misra --std=c99 --language=c --platform=arm32-wchar_t4 -I. "
+             "-DIG_REAL_FLOAT=1 --suppressions-list=tools/misra/suppressions.txt '%s'",
+             gen);
+    const int rc = run_cmd(cmd, out, sizeof out);
+    IG_CHECK_EQ_INT(rc, 0);
+    IG_CHECK_MSG(strstr(out, "misra") == NULL, out);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
 }
 
 /* ---- the command line ---------------------------------------------------- */
@@ -492,25 +532,25 @@ static void test_cli_writes_atomically(void)
 
     /* success: the file holds exactly the writer's text for the loader's result */
     snprintf(cmd, sizeof cmd, "build/ig-sim urdf2c %s --name panda_cli --out '%s'", PANDA_URDF, target);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
     IG_CHECK(strstr(out, "wrote") != NULL);
     size_t flen = 0u;
     char *written = read_all(target, &flen);
     IG_CHECK(written != NULL);
     size_t ulen = 0u;
     char *urdf = read_all(PANDA_URDF, &ulen);
-    IG_CHECK_EQ_INT(load_text(urdf, ulen, PANDA_URDF, "panda_cli", &r), IG_OK);
+    CHECK_CALL_EQ(load_text(urdf, ulen, PANDA_URDF, "panda_cli", &r), IG_OK);
     free(urdf);
     char *expect = NULL;
     size_t elen = 0u;
-    IG_CHECK_EQ_INT(ig_urdf_write_c_text(&r, &expect, &elen), IG_OK);
+    CHECK_CALL_EQ(ig_urdf_write_c_text(&r, &expect, &elen), IG_OK);
     if ((written != NULL) && (expect != NULL)) {
         IG_CHECK_STR(written, expect);
         IG_CHECK(strstr(written, PANDA_URDF) != NULL); /* the citation names the file */
     }
     /* stdout gets the same text */
     snprintf(cmd, sizeof cmd, "build/ig-sim urdf2c %s --name panda_cli", PANDA_URDF);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
     if (expect != NULL) {
         IG_CHECK_STR(out, expect);
     }
@@ -525,7 +565,7 @@ static void test_cli_writes_atomically(void)
         fclose(f);
     }
     snprintf(cmd, sizeof cmd, "build/ig-sim urdf2c '%s' --name x --out '%s'", bad, target);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 2);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 2);
     IG_CHECK_EQ_INT(count_lines(out), 1);
     IG_CHECK(strstr(out, "bad.urdf:1: <robot>: xacro") != NULL);
     size_t flen2 = 0u;
@@ -536,10 +576,10 @@ static void test_cli_writes_atomically(void)
     IG_CHECK_EQ_INT(count_entries(dir), 2);
     /* an unwritable destination: exit 2, nothing left behind */
     snprintf(cmd, sizeof cmd, "build/ig-sim urdf2c %s --name x --out /nonexistent_dir/arm.c", PANDA_URDF);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 2);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 2);
     IG_CHECK(strstr(out, "--out") != NULL);
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 0);
 }
 
 static void expect_cli_error(const char *args, const char *must_name)
@@ -547,7 +587,7 @@ static void expect_cli_error(const char *args, const char *must_name)
     static char out[8192];
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "build/ig-sim urdf2c %s", args);
-    IG_CHECK_EQ_INT(run_cmd(cmd, out, sizeof out), 2);
+    CHECK_CALL_EQ(run_cmd(cmd, out, sizeof out), 2);
     IG_CHECK_EQ_INT(count_lines(out), 1);
     IG_CHECK_MSG(strstr(out, must_name) != NULL, args);
 }
@@ -575,7 +615,7 @@ static void test_cli_argument_errors(void)
     expect_cli_error("tests/data/urdf/does_not_exist.urdf --name p", "does_not_exist.urdf:0: cannot open");
     expect_cli_error(PANDA_URDF " " PANDA_URDF " --name p", "second URDF");
     static char out[4096];
-    IG_CHECK_EQ_INT(run_cmd("build/ig-sim urdf2c --help", out, sizeof out), 0);
+    CHECK_CALL_EQ(run_cmd("build/ig-sim urdf2c --help", out, sizeof out), 0);
     IG_CHECK(strstr(out, "--point") != NULL);
 }
 
@@ -589,6 +629,7 @@ int main(int argc, char **argv)
     IG_RUN(test_generated_c_compiles_and_equals_loader);
     IG_RUN(test_generated_c_escapes_hostile_names);
     IG_RUN(test_generated_c_with_point_options);
+    IG_RUN(test_generated_c_passes_misra_gate);
     IG_RUN(test_cli_writes_atomically);
     IG_RUN(test_cli_argument_errors);
     return ig_test_finish();

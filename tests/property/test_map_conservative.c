@@ -65,7 +65,7 @@ static void test_force_and_speed_never_unsafe(void)
     int give_case = -1;
     double give_m = 0.0;
     double give_v = 0.0;
-    int op_n = 0; /* points whose force is at least a quarter of the tolerance */
+    int op_n = 0; /* points whose limits are at least a quarter of the tolerances */
     double op_sum = 0.0;
     double op_worst = 0.0;
     for (int k = 0; k < N_POINTS; k++) {
@@ -111,7 +111,9 @@ static void test_force_and_speed_never_unsafe(void)
                 double give = (double)(v - va) / (double)v;
                 give_n++;
                 give_sum += give;
-                if ((double)lim >= 0.25 * k_tol_N[r]) {
+                bool operating = ((double)lim >= 0.25 * k_tol_N[r]) &&
+                                 ((r != IG_REGION_CHEST) || ((double)dlim >= 0.25 * IG_TOL_CHEST_DEFLECTION_MM));
+                if (operating) {
                     op_n++;
                     op_sum += give;
                     op_worst = fmax(op_worst, give);
@@ -132,9 +134,9 @@ static void test_force_and_speed_never_unsafe(void)
            "(%.4f m/s: site %d case %d, %.4g kg at %.3g m/s), mean %.2f %%\n",
            give_n, 100.0 * give_worst, give_worst_abs, give_site, give_case, give_m, give_v,
            100.0 * give_sum / (double)((give_n > 0) ? give_n : 1));
-    printf("  of these, %d with a force >= 1/4 of the site's tolerance (the operating range): worst %.2f %%, "
-           "mean %.2f %% (the worst cases above sit in the first speed cell, where the clamped contact's\n"
-           "  force offset at detection is bounded by a raised speed-0 node)\n",
+    printf("  of these, %d with limits >= 1/4 of the site's tolerances (the operating range): worst %.2f %%, "
+           "mean %.2f %%\n  (the worst cases overall sit in the first speed cell, where the clamped contact's "
+           "force climb to the detection threshold is bounded by raised nodes)\n",
            op_n, 100.0 * op_worst, 100.0 * op_sum / (double)((op_n > 0) ? op_n : 1));
     IG_CHECK_EQ_INT(force_low, 0);
     IG_CHECK_EQ_INT(defl_low, 0);

@@ -153,7 +153,7 @@ typedef void (*ig_vector)(void);
  * MemManage, BusFault, UsageFault, 4 reserved, SVCall, DebugMonitor,
  * reserved, PendSV, SysTick, then 32 external interrupts (AN386 has 32). */
 __attribute__((section(".vectors"), used)) static const ig_vector vector_table[16 + 32] = {
-    [0] = (ig_vector)(uintptr_t)ig_ld_stack_top,
+    [0] = (ig_vector)(uintptr_t)&ig_ld_stack_top,
     [1] = ig_target_reset_handler,
     [2] = fault_handler,  [3] = fault_handler,  [4] = fault_handler,  [5] = fault_handler,
     [6] = fault_handler,  [11] = fault_handler, [12] = fault_handler, [14] = fault_handler,

@@ -110,12 +110,12 @@ static void test_generated_map_validates(void)
     }
     /* a linear-in-speed, monotone model needs no envelope raise */
     IG_CHECK_EQ_U(rep.envelope_raised, 0u);
-    /* per site and case: nodes, mid speeds at grid masses, 4 first-cell
+    /* per site and case: nodes, mid speeds at grid masses, 8 first-cell
      * speeds at grid masses, mid mass x mid speed, 8 heavy masses x
      * (2 NS - 1) speeds */
     unsigned long per = (unsigned long)(IG_SAFETY_MAP_N_MASS * IG_SAFETY_MAP_N_SPEED +
                                         IG_SAFETY_MAP_N_MASS * (IG_SAFETY_MAP_N_SPEED - 1u) +
-                                        IG_SAFETY_MAP_N_MASS * 4u +
+                                        IG_SAFETY_MAP_N_MASS * 8u +
                                         (IG_SAFETY_MAP_N_MASS - 1u) * (IG_SAFETY_MAP_N_SPEED - 1u) +
                                         8u * (2u * IG_SAFETY_MAP_N_SPEED - 1u));
     IG_CHECK_EQ_U(rep.simulations, per * IG_REGION_COUNT * IG_CONTACT_COUNT);

@@ -23,3 +23,10 @@ build/hil/ig_vcan_peer: build/host/obj/tests/hil/ig_vcan_peer.o build/host/lib/l
 # vcan suite: build/impactguard on vcan0 (inside user-mode Linux when the
 # kernel has no CAN) against can-utils and build/hil/ig_vcan_peer.
 TEST_SCRIPTS += tests/hil/test_hal_linux_vcan.sh
+
+# Wake-up lateness of the Linux tick (make bench).
+HOST_PROGS += build/hil/ig_tick_bench
+build/hil/ig_tick_bench: build/host/obj/tests/hil/ig_tick_bench.o build/host/lib/libig_tables.a build/host/lib/libig.a
+	@mkdir -p $(@D)
+	$(CC) -o $@ $(filter %.o,$^) $(LIBS_host) $(LIBS_host) $(HOST_LDLIBS) -lpthread
+BENCH_CMDS += build/hil/ig_tick_bench --rate 1000 --cycles 3000

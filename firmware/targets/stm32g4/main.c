@@ -22,13 +22,15 @@
 
 void ig_firmware_main(void);
 
-static ig_stm32g4_board board;
-static ig_hal hal;
-static ig_app_config app_cfg;
-static ig_app app;
-
 void ig_firmware_main(void)
 {
+    /* static: the state lives for the whole run, in .bss, not on the stack
+     * (the same storage as at file scope; block scope because only this
+     * function uses it, MISRA C:2012 rule 8.9) */
+    static ig_stm32g4_board board;
+    static ig_hal hal;
+    static ig_app_config app_cfg;
+    static ig_app app;
     if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_NATIVE, IG_FW_RATE_HZ) !=
         IG_OK) {
         return;

@@ -13,6 +13,8 @@ FW_RATE_HZ ?= 1000
 FW_MCU_SRCS := firmware/targets/stm32g4/main.c hal/stm32g4/ig_stm32g4_startup.c hal/stm32g4/ig_stm32g4_board.c \
                hal/stm32g4/ig_crt0.c hal/stm32g4/ig_rt.c
 FW_MCU_OBJS := $(FW_MCU_SRCS:%.c=build/arm/obj/%.o)
+# gated by make check like the hal/stm32g4 MCU sources (hal/stm32g4/module.mk)
+MCU_GATE_SRCS += firmware/targets/stm32g4/main.c
 FW_LD := hal/stm32g4/stm32g474re.ld
 
 # the robot and rate are compiled into main.o only
