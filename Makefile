@@ -76,7 +76,7 @@ lib_objs = $(FS_SRCS:%.c=build/$(1)/obj/%.o) \
            $(HOST_SRCS:%.c=build/$(1)/obj/%.o)
 table_objs = $(TABLE_SRCS:%.c=build/$(1)/obj/%.o)
 
-HARNESS_SRCS := tests/harness/ig_test.c
+HARNESS_SRCS := tests/harness/ig_test.c tests/harness/ig_test_proc.c
 TEST_SRCS := $(sort $(wildcard tests/unit/*.c tests/property/*.c tests/integration/*.c))
 HOST_TESTS := $(TEST_SRCS:%.c=build/host/%)
 ASAN_TESTS := $(TEST_SRCS:%.c=build/asan/%)
@@ -153,8 +153,8 @@ test: deps
 check: gate-objs
 	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" scripts/check_gates.sh
 
-bench: all
-	@set -e; $(foreach c,$(BENCH_CMDS),$(c);)
+bench: all firmware-if-any
+	@scripts/run_bench.sh $(BENCH_CMDS)
 
 fuzz: fuzz-bins
 	@set -e; for t in $(FUZZ_TARGETS); do mkdir -p build/fuzz/corpus/$$t; \

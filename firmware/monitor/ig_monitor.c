@@ -64,7 +64,7 @@ ig_status ig_monitor_init(ig_monitor_state *s, const ig_monitor_config *cfg)
                     s->pos_hi[j] = s->model_hi[j] + cfg->pos_margin_rad;
                     s->vel_hi[j] = (float)jd->vel_max * (1.0f + cfg->vel_margin_rel);
                     /* a description limit must fit float and the model's own clip must stay inside */
-                    if (!ig_isfinite_f(s->pos_lo[j]) || !ig_isfinite_f(s->pos_hi[j]) || !ig_isfinite_f(s->vel_hi[j])) {
+                    if (!ig_mon_finite(s->pos_lo[j]) || !ig_mon_finite(s->pos_hi[j]) || !ig_mon_finite(s->vel_hi[j])) {
                         st = IG_E_CONFIG;
                     }
                 }
@@ -122,6 +122,12 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
 {
     const ig_monitor_config *cfg = &s->cfg;
     const uint32_t nj = (uint32_t)cfg->robot->n_joints;
+    /* read once: the stores below (through s and v) would otherwise make
+     * the compiler reload them for every joint */
+    const uint16_t stale_cycles = cfg->stale_cycles;
+    const float cycle_s = cfg->cycle_s;
+    const float consistency_tol_rad = cfg->consistency_tol_rad;
+    const uint32_t cycle = s->cycle;
     v->all_meas_ok = true;
     v->all_meas_lost = true;
     v->cmd_ok = true;
@@ -137,13 +143,13 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
         float dq = in->dq_rad_s[j];
         uint16_t age = in->meas_age_cycles[j];
         bool ok = true;
-        if (age > cfg->stale_cycles) {
+        if (age > stale_cycles) {
             ok = false;
             s->counters.meas_stale++;
             note_kind(v, IG_MONITOR_FAULT_MEAS_STALE);
         } else {
             v->all_meas_lost = false;
-            if (!ig_isfinite_f(q) || !ig_isfinite_f(dq)) {
+            if (!ig_mon_finite(q) || !ig_mon_finite(dq)) {
                 ok = false;
                 s->counters.meas_nonfinite++;
                 note_kind(v, IG_MONITOR_FAULT_MEAS_NONFINITE);
@@ -151,20 +157,20 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
                 ok = false;
                 s->counters.meas_pos_range++;
                 note_kind(v, IG_MONITOR_FAULT_MEAS_POS_RANGE);
-            } else if (ig_fabs_f(dq) > s->vel_hi[j]) {
+            } else if (ig_mon_abs(dq) > s->vel_hi[j]) {
                 ok = false;
                 s->counters.meas_vel_range++;
                 note_kind(v, IG_MONITOR_FAULT_MEAS_VEL_RANGE);
             } else if (age == 0u) {
                 /* a new sample: its change of position must match the
                  * trapezoid of the two velocities over the interval */
-                uint32_t n = s->cycle - s->last_arrival[j];
+                uint32_t n = cycle - s->last_arrival[j];
                 s->inconsistent_hold[j] = false;
-                if (s->have_last[j] && (n >= 1u) && (n <= (uint32_t)cfg->stale_cycles + 1u)) {
-                    float dt = (float)n * cfg->cycle_s;
+                if (s->have_last[j] && (n >= 1u) && (n <= (uint32_t)stale_cycles + 1u)) {
+                    float dt = (float)n * cycle_s;
                     float pred = 0.5f * (dq + s->dq_last[j]) * dt;
-                    float err = ig_fabs_f((q - s->q_last[j]) - pred);
-                    if (err > (cfg->consistency_tol_rad * (float)n)) {
+                    float err = ig_mon_abs((q - s->q_last[j]) - pred);
+                    if (err > (consistency_tol_rad * (float)n)) {
                         s->inconsistent_hold[j] = true;
                     }
                 }
@@ -176,7 +182,7 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
                     s->q_last[j] = q;
                     s->dq_last[j] = dq;
                     s->have_last[j] = true;
-                    s->last_arrival[j] = s->cycle;
+                    s->last_arrival[j] = cycle;
                 }
             } else if (s->inconsistent_hold[j]) {
                 /* the held sample is the one that failed */
@@ -188,7 +194,7 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
                 s->q_last[j] = q;
                 s->dq_last[j] = dq;
                 s->have_last[j] = true;
-                s->last_arrival[j] = s->cycle - (uint32_t)age;
+                s->last_arrival[j] = cycle - (uint32_t)age;
             } else {
                 ok = true; /* a held, accepted sample */
             }
@@ -212,18 +218,18 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
         }
         /* the model refuses q outside the description's limits: clip the
          * accepted margin (<= pos_margin_rad) back in */
-        v->q[j] = ig_fmin_f(ig_fmax_f(v->q[j], s->model_lo[j]), s->model_hi[j]);
+        v->q[j] = ig_mon_min(ig_mon_max(v->q[j], s->model_lo[j]), s->model_hi[j]);
 
         float c = in->dq_cmd_rad_s[j];
-        if (in->cmd_age_cycles[j] > cfg->stale_cycles) {
+        if (in->cmd_age_cycles[j] > stale_cycles) {
             v->cmd_ok = false;
             s->counters.cmd_stale++;
             note_kind(v, IG_MONITOR_FAULT_CMD_STALE);
-        } else if (!ig_isfinite_f(c)) {
+        } else if (!ig_mon_finite(c)) {
             v->cmd_ok = false;
             s->counters.cmd_nonfinite++;
             note_kind(v, IG_MONITOR_FAULT_CMD_INVALID);
-        } else if (ig_fabs_f(c) > s->vel_hi[j]) {
+        } else if (ig_mon_abs(c) > s->vel_hi[j]) {
             v->cmd_ok = false;
             s->counters.cmd_vel_range++;
             note_kind(v, IG_MONITOR_FAULT_CMD_INVALID);
@@ -236,8 +242,10 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
 static bool joints_at_standstill(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS])
 {
     bool still = true;
-    for (uint32_t j = 0u; j < (uint32_t)s->cfg.robot->n_joints; j++) {
-        if (ig_fabs_f(dq[j]) > s->cfg.standstill_rad_s) {
+    const uint32_t nj = (uint32_t)s->cfg.robot->n_joints;
+    const float limit = s->cfg.standstill_rad_s;
+    for (uint32_t j = 0u; j < nj; j++) {
+        if (ig_mon_abs(dq[j]) > limit) {
             still = false;
         }
     }
@@ -246,14 +254,14 @@ static bool joints_at_standstill(const ig_monitor_state *s, const float dq[IG_MA
 
 static bool payload_plausible(const ig_monitor_config *cfg, const ig_monitor_payload *p)
 {
-    bool ok = ig_isfinite_f(p->mass_kg) && (p->mass_kg >= 0.0f) && (p->mass_kg <= cfg->payload_mass_max_kg);
+    bool ok = ig_mon_finite(p->mass_kg) && (p->mass_kg >= 0.0f) && (p->mass_kg <= cfg->payload_mass_max_kg);
     for (uint32_t i = 0u; i < 3u; i++) {
-        if (!ig_isfinite_f(p->com_m[i]) || (ig_fabs_f(p->com_m[i]) > cfg->payload_com_max_m)) {
+        if (!ig_mon_finite(p->com_m[i]) || (ig_mon_abs(p->com_m[i]) > cfg->payload_com_max_m)) {
             ok = false;
         }
     }
     for (uint32_t i = 0u; i < 6u; i++) {
-        if (!ig_isfinite_f(p->inertia_kgm2[i]) || (ig_fabs_f(p->inertia_kgm2[i]) > cfg->payload_inertia_max_kgm2)) {
+        if (!ig_mon_finite(p->inertia_kgm2[i]) || (ig_mon_abs(p->inertia_kgm2[i]) > cfg->payload_inertia_max_kgm2)) {
             ok = false;
         }
     }
@@ -323,6 +331,30 @@ static void enter_safe_stop(ig_monitor_state *s, ig_monitor_fault f, uint8_t *n)
     log_transition(s, IG_MONITOR_SAFE_STOP, n);
 }
 
+/* A point the robot does not have: every field zero, no limiting region. */
+static void clear_point_out(ig_monitor_point_out *po)
+{
+    po->monitored = false;
+    po->pos_m[0] = 0.0f;
+    po->pos_m[1] = 0.0f;
+    po->pos_m[2] = 0.0f;
+    po->speed_meas_m_s = 0.0f;
+    po->speed_cmd_m_s = 0.0f;
+    po->speed_clamped_m_s = 0.0f;
+    po->allowance_m_s = 0.0f;
+    po->impact_speed_m_s = 0.0f;
+    po->reflected_mass_kg = 0.0f;
+    po->v_allowed_m_s = 0.0f;
+    po->alpha = 0.0f;
+    po->limiting_region = -1;
+    po->region_active_mask = 0u;
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        po->predicted_force_N[r] = 0.0f;
+        po->force_limit_N[r] = 0.0f;
+        po->allowed_speed_m_s[r] = 0.0f;
+    }
+}
+
 static void fill_not_initialised(const ig_monitor_state *s, ig_monitor_outputs *out)
 {
     out->state = IG_MONITOR_FAULT;
@@ -344,11 +376,14 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     if (out == NULL) {
         return;
     }
-    ig_monitor_zero_bytes(out, sizeof *out);
     if ((s == NULL) || !s->initialised) {
+        ig_monitor_zero_bytes(out, sizeof *out);
         fill_not_initialised(s, out);
         return;
     }
+    /* From here every field of *out is written below, once; no clearing of
+     * the whole struct first (on the MCU that byte loop alone cost more
+     * than a tenth of the step). */
     ig_monitor_inputs lost;
     const ig_monitor_inputs *inp = in;
     if (inp == NULL) {
@@ -380,11 +415,11 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     if (s->state == IG_MONITOR_SAFE_STOP) {
         uint32_t k_cycles = s->stop_cycles + 1u;
         float k = (float)k_cycles;
-        ramp = ig_fmax_f(1.0f - (k / (float)cfg->stop_ramp_cycles), 0.0f);
+        ramp = ig_mon_max(1.0f - (k / (float)cfg->stop_ramp_cycles), 0.0f);
     } else if (!v.cmd_ok) {
         /* a rejected command: keep decelerating along the last output at
          * the category-1 rate until it is valid again or the fault persists */
-        ramp = ig_fmax_f(1.0f - (1.0f / (float)cfg->stop_ramp_cycles), 0.0f);
+        ramp = ig_mon_max(1.0f - (1.0f / (float)cfg->stop_ramp_cycles), 0.0f);
     } else {
         ramp = 1.0f;
     }
@@ -403,8 +438,9 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     }
 
     /* 3-4. every point, every region, every cycle */
+    /* ev[p] is written whole by ig_monitor_eval_point (or below) for every
+     * p < n_points, the only ones read */
     ig_monitor_point_eval ev[IG_MAX_POINTS];
-    ig_monitor_zero_bytes(ev, sizeof ev);
     float alpha = 1.0f;
     int8_t lim_point = -1;
     for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
@@ -431,7 +467,7 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     bool overspeed = false;
     for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
         const ig_monitor_point_eval *e = &ev[p];
-        float target = ig_fmax_f(e->v_allowed_m_s - e->allowance_m_s, 0.0f);
+        float target = ig_mon_max(e->v_allowed_m_s - e->allowance_m_s, 0.0f);
         if ((((cfg->point_mask >> p) & 1u) != 0u) && (e->speed_meas_m_s > (target + cfg->overspeed_tol_m_s))) {
             overspeed = true;
         }
@@ -553,8 +589,8 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
         out->predicted_force_N[r] = 0.0f;
     }
-    for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
-        out->point[p].limiting_region = -1;
+    for (uint32_t p = (uint32_t)cfg->robot->n_points; p < (uint32_t)IG_MAX_POINTS; p++) {
+        clear_point_out(&out->point[p]);
     }
     for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
         const ig_monitor_point_eval *e = &ev[p];
@@ -567,21 +603,15 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
         po->speed_cmd_m_s = e->speed_cmd_m_s;
         po->speed_clamped_m_s = applied_alpha * e->speed_cmd_m_s;
         po->allowance_m_s = e->allowance_m_s;
-        po->impact_speed_m_s = ig_fmax_f(po->speed_clamped_m_s, e->speed_meas_m_s) + e->allowance_m_s;
+        po->impact_speed_m_s = ig_mon_max(po->speed_clamped_m_s, e->speed_meas_m_s) + e->allowance_m_s;
         po->reflected_mass_kg = e->mass_kg;
         po->v_allowed_m_s = e->v_allowed_m_s;
         po->alpha = e->alpha;
         po->limiting_region = e->limiting_region;
         po->region_active_mask = e->region_active_mask;
+        ig_monitor_point_forces(s, e, po->impact_speed_m_s, po->predicted_force_N, po->force_limit_N);
         for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
-            float lim = 0.0f;
-            float f = 0.0f;
-            if (cfg->region_guarded[r]) {
-                f = ig_monitor_predicted_force_case(cfg, (ig_region)r, (ig_contact_case)e->binding_contact[r],
-                                                    e->mass_kg, po->impact_speed_m_s, &lim);
-            }
-            po->predicted_force_N[r] = f;
-            po->force_limit_N[r] = lim;
+            const float f = po->predicted_force_N[r];
             po->allowed_speed_m_s[r] = e->v_region_m_s[r];
             if (po->monitored && (((e->region_active_mask >> r) & 1u) != 0u) && (f > out->predicted_force_N[r])) {
                 out->predicted_force_N[r] = f;

@@ -5,6 +5,7 @@
 
 #include "firmware/monitor/ig_monitor.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -25,6 +26,32 @@
 
 void ig_monitor_zero_bytes(void *p, size_t n);
 
+/* ig_fabs_f, ig_fmin_f, ig_fmax_f and ig_isfinite_f (models/core/ig_math.h)
+ * with the same definitions, inlined: the step evaluates them per joint and
+ * per region many times a cycle, and on the MCU a call costs more than the
+ * operation. */
+static inline float ig_mon_abs(float x)
+{
+    return (x < 0.0f) ? -x : x;
+}
+
+static inline float ig_mon_min(float a, float b)
+{
+    return (b < a) ? b : a;
+}
+
+static inline float ig_mon_max(float a, float b)
+{
+    return (b > a) ? b : a;
+}
+
+static inline bool ig_mon_finite(float x)
+{
+    /* NaN fails x == x; +-inf gives inf - inf = NaN */
+    const float d = x - x;
+    return (x == x) && (d == 0.0f);
+}
+
 /* Per-point evaluation (ig_monitor_limit.c). */
 typedef struct {
     float v_meas_m_s[3];
@@ -32,6 +59,7 @@ typedef struct {
     float speed_meas_m_s;
     float speed_cmd_m_s;
     float mass_kg;        /* mass used */
+    uint32_t mass_index;  /* first mass of the monitor's grid at or above it (IG_MONITOR_MASS_GRID: beyond) */
     float allowance_m_s;
     float v_allowed_m_s;  /* min over active regions and guarded contacts */
     float v_region_m_s[IG_REGION_COUNT];
@@ -63,6 +91,15 @@ float ig_monitor_allowed_speed_fast(const ig_monitor_state *s, ig_region r, floa
  * it compares with. Errs high. */
 float ig_monitor_predicted_force(const ig_monitor_config *cfg, ig_region r, float mass_kg, float speed_m_s,
                                  float *limit_N);
+
+/* The outputs' predicted force and its limit of every region for point
+ * evaluation e at speed_m_s: for each guarded region the value
+ * ig_monitor_predicted_force_case gives for e->binding_contact[r] and
+ * e->mass_kg (with the MAP basis computed from e->mass_index with the same
+ * operations as ig_safety_map_force_upper, so the same value: tested),
+ * 0 and 0 for unguarded regions. Errs high. */
+void ig_monitor_point_forces(const ig_monitor_state *s, const ig_monitor_point_eval *e, float speed_m_s,
+                             float force_N[IG_REGION_COUNT], float limit_N[IG_REGION_COUNT]);
 
 /* The same for one contact case only (the outputs' binding case). */
 float ig_monitor_predicted_force_case(const ig_monitor_config *cfg, ig_region r, ig_contact_case c, float mass_kg,

@@ -4,6 +4,7 @@
 #include "firmware/monitor/ig_monitor.h"
 #include "firmware/monitor/ig_monitor_internal.h"
 
+#include "models/core/ig_assert.h"
 #include "models/core/ig_math.h"
 #include "models/iso15066/ig_iso15066.h"
 
@@ -39,13 +40,15 @@ static float mass_from_quad(float q)
     const float inv_cap = (float)(1.0 / IG_RBD_MASS_CAP_KG);
     float qs = (q * (1.0f - IG_MONITOR_MASS_MARGIN_REL)) - (float)IG_RBD_FLOAT_ABS_MARGIN_PER_KG;
     float m = (float)IG_RBD_MASS_CAP_KG;
-    if (ig_isfinite_f(qs) && (qs > inv_cap)) {
+    if (ig_mon_finite(qs) && (qs > inv_cap)) {
         m = 1.0f / qs;
     }
     return m;
 }
 
-float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const float u2[3])
+/* The arc mass (see ig_monitor_arc_mass_kg), and on the side the masses
+ * along u1 and along u2 alone (the same margins; each <= the arc mass). */
+static float arc_masses(const float lambda_inv[6], const float u1[3], const float u2[3], float *m_u1, float *m_u2)
 {
     float d = (u1[0] * u2[0]) + (u1[1] * u2[1]) + (u1[2] * u2[2]);
     float e2[3];
@@ -55,7 +58,9 @@ float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const
     float s = ig_sqrt_f((e2[0] * e2[0]) + (e2[1] * e2[1]) + (e2[2] * e2[2]));
     float qa = quad_form(lambda_inv, u1);
     float q2 = quad_form(lambda_inv, u2);
-    float qmin = ig_fmin_f(qa, q2);
+    float qmin = ig_mon_min(qa, q2);
+    *m_u1 = mass_from_quad(qa);
+    *m_u2 = mass_from_quad(q2);
     /* the fixed cost path is taken every time; only the selection depends on the data */
     float inv_s = (s > 1.0e-3f) ? (1.0f / s) : 0.0f;
     e2[0] *= inv_s;
@@ -86,15 +91,22 @@ float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const
         inside = false;
     }
     if (inside) {
-        qmin = ig_fmin_f(qmin, lmin);
+        qmin = ig_mon_min(qmin, lmin);
     }
     return mass_from_quad(qmin);
+}
+
+float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const float u2[3])
+{
+    float m1;
+    float m2;
+    return arc_masses(lambda_inv, u1, u2, &m1, &m2);
 }
 
 static float sat_mul(float a, float b)
 {
     float r = a * b;
-    return (ig_isfinite_f(r) && (r < FLT_MAX)) ? r : FLT_MAX;
+    return (ig_mon_finite(r) && (r < FLT_MAX)) ? r : FLT_MAX;
 }
 
 /* The allowed speed of one region and contact case on each basis. */
@@ -125,13 +137,13 @@ float ig_monitor_allowed_speed(const ig_monitor_config *cfg, ig_region r, float 
         float vi;
         allowed_speeds(cfg, r, (ig_contact_case)ci, mass_kg, &vm, &vi);
         /* MAP: vi is "unlimited"; ISO: vm is; MIN: both computed */
-        float sel = ig_fmin_f(vm, vi);
+        float sel = ig_mon_min(vm, vi);
         if (cfg->contact_guarded[ci]) {
-            v = ig_fmin_f(v, sel);
+            v = ig_mon_min(v, sel);
         }
     }
     /* NaN can't come out of the models, but make sure: NaN -> 0 (stop) */
-    return ig_isfinite_f(v) ? ig_fmax_f(v, 0.0f) : 0.0f;
+    return ig_mon_finite(v) ? ig_mon_max(v, 0.0f) : 0.0f;
 }
 
 void ig_monitor_precompute_grid(ig_monitor_state *s)
@@ -160,7 +172,7 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
             mk *= ratio;
             /* the last one exactly at the map's limit; never beyond it */
             s->grid_mass_kg[IG_SAFETY_MAP_N_MASS + k] =
-                ((k + 1u) == IG_MONITOR_HEAVY_GRID) ? m->heavy_mass_max_kg : ig_fmin_f(mk, m->heavy_mass_max_kg);
+                ((k + 1u) == IG_MONITOR_HEAVY_GRID) ? m->heavy_mass_max_kg : ig_mon_min(mk, m->heavy_mass_max_kg);
         }
         for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
             for (uint32_t ci = 0u; ci < (uint32_t)IG_CONTACT_COUNT; ci++) {
@@ -169,7 +181,7 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
                         float vm;
                         float vi;
                         allowed_speeds(cfg, (ig_region)r, (ig_contact_case)ci, s->grid_mass_kg[i], &vm, &vi);
-                        s->grid_v_allowed_m_s[r][ci][i] = ig_isfinite_f(vm) ? ig_fmax_f(vm, 0.0f) : 0.0f;
+                        s->grid_v_allowed_m_s[r][ci][i] = ig_mon_finite(vm) ? ig_mon_max(vm, 0.0f) : 0.0f;
                     }
                 }
             }
@@ -196,7 +208,7 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
                     bind = (uint8_t)ci;
                 }
             }
-            s->grid_v_min_m_s[r][i] = ig_isfinite_f(v) ? ig_fmax_f(v, 0.0f) : 0.0f;
+            s->grid_v_min_m_s[r][i] = ig_mon_finite(v) ? ig_mon_max(v, 0.0f) : 0.0f;
             s->grid_binding_contact[r][i] = bind;
         }
         s->grid_v_min_m_s[r][IG_MONITOR_MASS_GRID] = 0.0f;
@@ -262,7 +274,7 @@ static float allowed_speed_at(const ig_monitor_state *s, ig_region r, float mass
             if (ig_iso15066_max_safe_speed_f(r, (ig_contact_case)ci, mass_kg, &vi) != IG_OK) {
                 vi = 0.0f;
             }
-            vc = ig_fmin_f(vc, vi);
+            vc = ig_mon_min(vc, vi);
         }
         if (cfg->contact_guarded[ci] && (vc < v)) {
             v = vc;
@@ -272,7 +284,7 @@ static float allowed_speed_at(const ig_monitor_state *s, ig_region r, float mass
     if (binding_contact != NULL) {
         *binding_contact = bind;
     }
-    return ig_isfinite_f(v) ? ig_fmax_f(v, 0.0f) : 0.0f;
+    return ig_mon_finite(v) ? ig_mon_max(v, 0.0f) : 0.0f;
 }
 
 float ig_monitor_allowed_speed_fast(const ig_monitor_state *s, ig_region r, float mass_kg, uint8_t *binding_contact)
@@ -292,7 +304,7 @@ static float force_case(const ig_monitor_config *cfg, ig_region r, ig_contact_ca
     float fi = 0.0f;
     float li = 1.0f;
     if (cfg->basis != IG_MONITOR_BASIS_MAP) {
-        float v_iso = ig_fmin_f(speed_m_s, 10.0f);
+        float v_iso = ig_mon_min(speed_m_s, 10.0f);
         if (ig_iso15066_peak_force_f(r, c, mass_kg, v_iso, &fi, &li) != IG_OK) {
             fi = FLT_MAX;
             li = 1.0f;
@@ -343,6 +355,125 @@ float ig_monitor_predicted_force(const ig_monitor_config *cfg, ig_region r, floa
     return worst_force;
 }
 
+/* Steps of the speed-interval bisection: 2^4 = 16 >= IG_SAFETY_MAP_N_SPEED. */
+#define SPEED_INDEX_STEPS 4u
+#if (1u << SPEED_INDEX_STEPS) < IG_SAFETY_MAP_N_SPEED
+#error "SPEED_INDEX_STEPS too small for the speed grid"
+#endif
+
+void ig_monitor_point_forces(const ig_monitor_state *s, const ig_monitor_point_eval *e, float speed_m_s,
+                             float force_N[IG_REGION_COUNT], float limit_N[IG_REGION_COUNT])
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    const float mass = e->mass_kg;
+    if ((cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL)) {
+        /* ig_safety_map_force_upper (the map's upper-corner row and linear
+         * interpolation in speed, with its rounding margins) with the same
+         * float operations in the same order, so the same values; but the
+         * row is the point's mass index (mass_index: the same grid masses
+         * below the map's top) and the speed interval and weight are
+         * found once for all regions. */
+        const ig_safety_map *m = cfg->map;
+        const float *sp = m->speed_m_s;
+        const float top = m->mass_kg[IG_SAFETY_MAP_N_MASS - 1u];
+        const float margin = 1.0f + IG_SAFETY_MAP_ROUND_MARGIN;
+        /* speed inside the grid (false for NaN and infinities) */
+        const bool speed_ok = (speed_m_s >= 0.0f) && (speed_m_s <= sp[IG_SAFETY_MAP_N_SPEED - 1u]);
+        uint32_t lo = 0u;
+        uint32_t hi = IG_SAFETY_MAP_N_SPEED - 1u;
+        for (uint32_t step = 0u; step < SPEED_INDEX_STEPS; step++) {
+            if (lo < hi) {
+                const uint32_t mid = (lo + hi) / 2u;
+                if (sp[mid] >= speed_m_s) {
+                    hi = mid;
+                } else {
+                    lo = mid + 1u;
+                }
+            }
+        }
+        const uint32_t j = (hi == 0u) ? 0u : (hi - 1u);
+        float t = (speed_m_s - sp[j]) / (sp[j + 1u] - sp[j]);
+        t = ig_mon_min(ig_mon_max(t, 0.0f), 1.0f);
+        /* mass: on the grid (upper corner), above it up to heavy_mass_max_kg
+         * (top row scaled by sqrt(m / m_top) * heavy factor), else exceeded */
+        const bool light = (mass > 0.0f) && (mass <= top); /* false for NaN */
+        const bool heavy = (mass > top) && (mass <= m->heavy_mass_max_kg);
+        const uint32_t row = light ? e->mass_index : (IG_SAFETY_MAP_N_MASS - 1u);
+        const float root = ig_sqrt_f(mass / top);
+        const bool ok = speed_ok && (light || heavy) && (row < IG_SAFETY_MAP_N_MASS);
+        for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+            float f = 0.0f;
+            float lim = 0.0f;
+            if (cfg->region_guarded[r]) {
+                const uint32_t c = (uint32_t)e->binding_contact[r];
+                float fu = IG_SAFETY_MAP_FORCE_EXCEEDED_N;
+                if (ok) {
+                    const float scale = light ? 1.0f : ((root * m->heavy_force_factor[r][c]) * margin);
+                    const float f0 = m->force_N[r][c][row][j];
+                    const float f1 = m->force_N[r][c][row][j + 1u];
+                    float value = f0 + (t * (f1 - f0));
+                    value = ig_mon_max(value, f0) * margin;
+                    fu = (value * scale) * margin;
+                }
+                f = sat_mul(fu, cfg->model_uncertainty_factor);
+                lim = cfg->force_limit_N[r];
+            }
+            force_N[r] = f;
+            limit_N[r] = lim;
+        }
+    } else {
+        for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+            float f = 0.0f;
+            float lim = 0.0f;
+            if (cfg->region_guarded[r]) {
+                f = ig_monitor_predicted_force_case(cfg, (ig_region)r, (ig_contact_case)e->binding_contact[r], mass,
+                                                    speed_m_s, &lim);
+            }
+            force_N[r] = f;
+            limit_N[r] = lim;
+        }
+    }
+}
+
+/* va = J dq_a and vb = J dq_b for point p in one pass over its Jacobian
+ * (s->rbd.point_jv, columns 0..point_link): the same sums in the same
+ * order as ig_rbd_point_velocity_f, so the same values; an invalid state
+ * or point is a programming error (IG_ASSERT, zeros), as there. */
+static void point_velocities(const ig_rbd_state_f *rbd, uint8_t p, const float dq_a[IG_MAX_JOINTS],
+                             const float dq_b[IG_MAX_JOINTS], float va[3], float vb[3])
+{
+    float a0 = 0.0f;
+    float a1 = 0.0f;
+    float a2 = 0.0f;
+    float b0 = 0.0f;
+    float b1 = 0.0f;
+    float b2 = 0.0f;
+    const bool ok = rbd->valid && (p < rbd->n_points) && ((uint32_t)p < (uint32_t)IG_MAX_POINTS);
+    IG_ASSERT(ok);
+    if (ok) {
+        const uint32_t k = (uint32_t)rbd->point_link[p];
+        const float *j0 = rbd->point_jv[p][0];
+        const float *j1 = rbd->point_jv[p][1];
+        const float *j2 = rbd->point_jv[p][2];
+        for (uint32_t j = 0u; (j <= k) && (j < (uint32_t)IG_MAX_JOINTS); j++) {
+            const float da = dq_a[j];
+            const float db = dq_b[j];
+            a0 += j0[j] * da;
+            a1 += j1[j] * da;
+            a2 += j2[j] * da;
+            b0 += j0[j] * db;
+            b1 += j1[j] * db;
+            b2 += j2[j] * db;
+        }
+    }
+    va[0] = a0;
+    va[1] = a1;
+    va[2] = a2;
+    vb[0] = b0;
+    vb[1] = b1;
+    vb[2] = b2;
+}
+
 static float norm3(const float v[3])
 {
     return ig_sqrt_f((v[0] * v[0]) + (v[1] * v[1]) + (v[2] * v[2]));
@@ -353,8 +484,7 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
 {
     const ig_monitor_config *cfg = &s->cfg;
     const float window_s = cfg->cycle_s + cfg->latency_s;
-    ig_rbd_point_velocity_f(&s->rbd, p, dq_meas, e->v_meas_m_s);
-    ig_rbd_point_velocity_f(&s->rbd, p, dq_cmd, e->v_cmd_m_s);
+    point_velocities(&s->rbd, p, dq_meas, dq_cmd, e->v_meas_m_s, e->v_cmd_m_s);
     e->speed_meas_m_s = norm3(e->v_meas_m_s);
     e->speed_cmd_m_s = norm3(e->v_cmd_m_s);
     /* what the point can gain before the clamp takes effect */
@@ -363,8 +493,6 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
     bool cmd_dir = e->speed_cmd_m_s > cfg->direction_eps_m_s;
     bool meas_dir = e->speed_meas_m_s > cfg->direction_eps_m_s;
     /* all candidates every cycle (fixed cost); the selection follows */
-    float m_cmd = ig_rbd_reflected_mass_along_f(&s->rbd, p, e->v_cmd_m_s);
-    float m_meas = ig_rbd_reflected_mass_along_f(&s->rbd, p, e->v_meas_m_s);
     float m_worst = ig_rbd_worst_reflected_mass_f(&s->rbd, p);
     float u1[3] = {1.0f, 0.0f, 0.0f};
     float u2[3] = {1.0f, 0.0f, 0.0f};
@@ -380,18 +508,29 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
         u2[1] = e->v_meas_m_s[1] * im;
         u2[2] = e->v_meas_m_s[2] * im;
     }
-    float m_arc = ig_monitor_arc_mass_kg(s->rbd.lambda_inv[p], u1, u2);
+    /* The masses along the command (u1) and along the measured motion
+     * (u2) come with the arc's: 1 / (u^T Lambda_v^-1 u) of the unit
+     * directions, shrunk by the same float margins as
+     * ig_rbd_reflected_mass_along_f (IG_MONITOR_MASS_MARGIN_REL and
+     * IG_RBD_FLOAT_ABS_MARGIN_PER_KG, far above the few ulp the
+     * normalisation adds; never lighter than the double value: tested
+     * end to end by tests/property/test_monitor_safety_*.c). */
+    float m_cmd = 0.0f;
+    float m_meas = 0.0f;
+    float m_arc = arc_masses(s->rbd.lambda_inv[p], u1, u2, &m_cmd, &m_meas);
     /* both known: the transition from the measured to the commanded
-     * velocity sweeps the arc between them; none known: the heaviest */
-    float m = (cmd_dir && meas_dir) ? ig_fmax_f(ig_fmax_f(m_cmd, m_meas), m_arc)
+     * velocity sweeps the arc between them (its mass is at least both
+     * end masses); none known: the heaviest */
+    float m = (cmd_dir && meas_dir) ? ig_mon_max(ig_mon_max(m_cmd, m_meas), m_arc)
                                     : (cmd_dir ? m_cmd : (meas_dir ? m_meas : m_worst));
     e->mass_kg = m;
 
     /* height zones: the point's sphere plus what it can travel in the window */
     const float z = s->rbd.point_pos_m[p][2];
     const float reach = s->point_radius_m[p] + cfg->zone_margin_m +
-                        ((ig_fmax_f(e->speed_meas_m_s, e->speed_cmd_m_s) + e->allowance_m_s) * window_s);
+                        ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + e->allowance_m_s) * window_s);
     const uint32_t idx = mass_index(s, m); /* once for every region */
+    e->mass_index = idx;
     float v_allowed = IG_MONITOR_V_UNLIMITED_M_S;
     int8_t lim_region = -1;
     uint8_t active_mask = 0u;
@@ -431,5 +570,5 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
     } else {
         alpha = 1.0f;
     }
-    e->alpha = ig_fmin_f(ig_fmax_f(alpha, 0.0f), 1.0f);
+    e->alpha = ig_mon_min(ig_mon_max(alpha, 0.0f), 1.0f);
 }

@@ -38,7 +38,9 @@ typedef void (*ig_vector)(void);
 #define F fatal_handler
 __attribute__((section(".vectors"), used)) static const ig_vector vectors[16u + IG_STM32G4_IRQS] = {
     /* vector 0 is the initial stack pointer, an address the linker defines,
-     * stored in the first handler slot as the architecture requires */
+     * stored in the first handler slot as the architecture requires (also
+     * rule 11.1, integer to function pointer, which cppcheck 2.10 does not
+     * report; docs/misra.md) */
     (ig_vector)(uintptr_t)&ig_ld_stack_top, // cppcheck-suppress misra-c2012-11.4 ; see the comment above (ARMv7-M ARM B1.5.3)
     ig_stm32g4_reset_handler,
     /* NMI .. SysTick */

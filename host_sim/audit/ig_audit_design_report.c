@@ -18,26 +18,6 @@ static const char *region_label(int r)
     return (r == (int)IG_REGION_COUNT) ? "all guarded" : ig_collision_site_name((ig_region)r);
 }
 
-static FILE *open_in(const char *dir, const char *name, char *err, size_t err_len)
-{
-    char path[1024];
-    if (!ig_audit_path(path, sizeof path, dir, name)) {
-        (void)snprintf(err, err_len, "--out: path too long");
-        return NULL;
-    }
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        (void)snprintf(err, err_len, "--out: cannot write %s", path);
-    }
-    return f;
-}
-
-static bool close_ok(FILE *f, bool ok)
-{
-    ok = (ferror(f) == 0) && ok;
-    return (fclose(f) == 0) && ok;
-}
-
 static bool model_on(const ig_audit_design_result *res, ig_audit_model m)
 {
     return (m == IG_AUDIT_MODEL_PAPER) ? ((res->opts.models & IG_AUDIT_DESIGN_PAPER) != 0)
@@ -97,7 +77,7 @@ static bool write_fig11(const ig_audit_design_result *res, const char *dir, char
             mnames[nm++] = mlab[1];
         }
     }
-    FILE *f = open_in(dir, "fig11_force_vs_mass.csv", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "fig11_force_vs_mass.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -121,8 +101,8 @@ static bool write_fig11(const ig_audit_design_result *res, const char *dir, char
         }
         fprintf(f, "\n");
     }
-    bool ok = close_ok(f, true);
-    f = open_in(dir, "fig11_force_vs_speed.csv", err, err_len);
+    bool ok = ig_audit_close_ok(f, true);
+    f = ig_audit_open_in(dir, "fig11_force_vs_speed.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -147,7 +127,7 @@ static bool write_fig11(const ig_audit_design_result *res, const char *dir, char
         }
         fprintf(f, "\n");
     }
-    ok = close_ok(f, ok);
+    ok = ig_audit_close_ok(f, ok);
     static char slab[FIG_SPEEDS][32];
     ig_audit_plot pl;
     ig_audit_plot_init(&pl, "Nasal bone, unconstrained human: peak force vs reflected mass (cf. paper Fig. 11a)",
@@ -191,7 +171,7 @@ static bool write_curve(const ig_audit_design_result *res, const char *dir, char
     const size_t n = 80u;
     static double mass[80];
     static double v[IG_AUDIT_MODEL_COUNT][IG_REGION_COUNT + 1][80];
-    FILE *f = open_in(dir, "allowed_speed_vs_mass.csv", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "allowed_speed_vs_mass.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -223,7 +203,7 @@ static bool write_curve(const ig_audit_design_result *res, const char *dir, char
         }
         fprintf(f, "\n");
     }
-    bool ok = close_ok(f, true);
+    bool ok = ig_audit_close_ok(f, true);
     static char lab[IG_AUDIT_MODEL_COUNT][IG_REGION_COUNT + 1][48];
     ig_audit_plot pl;
     ig_audit_plot_init(&pl, "Allowed impact speed vs reflected mass: paper model and ISO/TS 15066",
@@ -249,7 +229,7 @@ static bool write_curve(const ig_audit_design_result *res, const char *dir, char
     char path[1024];
     ok = ig_audit_path(path, sizeof path, dir, "allowed_speed_vs_mass.svg") && ig_audit_plot_write(&pl, path) && ok;
     /* distribution of the reflected mass (CDF from the percentiles and a finer set) */
-    f = open_in(dir, "mass_cdf.csv", err, err_len);
+    f = ig_audit_open_in(dir, "mass_cdf.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -297,7 +277,7 @@ static bool write_curve(const ig_audit_design_result *res, const char *dir, char
         }
         fprintf(f, "\n");
     }
-    ok = close_ok(f, ok);
+    ok = ig_audit_close_ok(f, ok);
     ig_audit_plot_init(&pl, "Reflected mass along the sampled motion: cumulative distribution",
                        "reflected mass (kg, log scale)", "percentile of the samples (%)", true);
     for (size_t p = 0u; p < res->n_points; p++) {
@@ -694,19 +674,19 @@ bool ig_audit_design_write_report(const ig_audit_design_result *res, const char 
     if (!ig_audit_mkdir(dir, err, err_len)) {
         return false;
     }
-    FILE *f = open_in(dir, "report.md", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "report.md", err, err_len);
     if (f == NULL) {
         return false;
     }
     write_md(f, res);
-    bool ok = close_ok(f, true);
-    f = open_in(dir, "results.json", err, err_len);
+    bool ok = ig_audit_close_ok(f, true);
+    f = ig_audit_open_in(dir, "results.json", err, err_len);
     if (f == NULL) {
         return false;
     }
     write_json(f, res);
-    ok = close_ok(f, ok);
-    f = open_in(dir, "distribution.csv", err, err_len);
+    ok = ig_audit_close_ok(f, ok);
+    f = ig_audit_open_in(dir, "distribution.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -741,8 +721,8 @@ bool ig_audit_design_write_report(const ig_audit_design_result *res, const char 
             }
         }
     }
-    ok = close_ok(f, ok);
-    f = open_in(dir, "worst.csv", err, err_len);
+    ok = ig_audit_close_ok(f, ok);
+    f = ig_audit_open_in(dir, "worst.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -774,9 +754,9 @@ bool ig_audit_design_write_report(const ig_audit_design_result *res, const char 
             }
         }
     }
-    ok = close_ok(f, ok);
+    ok = ig_audit_close_ok(f, ok);
     if (res->curve != NULL) {
-        f = open_in(dir, "curve.csv", err, err_len);
+        f = ig_audit_open_in(dir, "curve.csv", err, err_len);
         if (f == NULL) {
             return false;
         }
@@ -803,7 +783,7 @@ bool ig_audit_design_write_report(const ig_audit_design_result *res, const char 
             }
             fprintf(f, "\n");
         }
-        ok = close_ok(f, ok);
+        ok = ig_audit_close_ok(f, ok);
     }
     if (!ok) {
         (void)snprintf(err, err_len, "--out: write error in %s", dir);

@@ -53,6 +53,25 @@ uint64_t ig_audit_log_total_findings(const ig_audit_log_result *res)
     return n;
 }
 
+const char *ig_audit_log_inconclusive(const ig_audit_log_result *res)
+{
+    if ((res->frames_native + res->frames_cia402) == 0u) {
+        return "no frames";
+    }
+    if (res->n_cycles == 0u) {
+        return "no monitor status cycles";
+    }
+    return NULL;
+}
+
+int ig_audit_log_exit_code(const ig_audit_log_result *res)
+{
+    if (ig_audit_log_inconclusive(res) != NULL) {
+        return 2;
+    }
+    return (ig_audit_log_total_findings(res) == 0u) ? 0 : 1;
+}
+
 static ig_audit_finding *add_finding(ig_audit_log_result *res, ig_audit_finding_class cls, uint64_t cycle,
                                      uint64_t line, uint64_t time_us, const char *fmt, ...)
 {

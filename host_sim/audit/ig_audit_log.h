@@ -33,7 +33,9 @@
  *     (CRC, repeated or wrong-sequence counter), or that is malformed or
  *     out of range.
  * Exit codes of the command (ig_audit_log_exit_code): 0 clean, 1 findings,
- * 2 unreadable input. */
+ * 2 unreadable input or an inconclusive log (ig_audit_log_inconclusive: no
+ * decodable frame, or no STATUS frame and so no monitor cycle to check; an
+ * empty or garbage-only log proves nothing and is never "clean"). */
 #ifndef IG_AUDIT_LOG_H
 #define IG_AUDIT_LOG_H
 
@@ -141,7 +143,21 @@ void ig_audit_log_free(ig_audit_log_result *res);
 /* Total findings of all classes. */
 uint64_t ig_audit_log_total_findings(const ig_audit_log_result *res);
 
-/* report.md, findings.csv, findings.json, cycles.csv, speed.svg in dir. */
+/* Why the audit of res proves nothing, or NULL when it is conclusive:
+ * "no frames" when no frame of the configured profile's identifiers was
+ * decoded (frames_native + frames_cia402 == 0: empty log, only skipped
+ * lines, error frames or unknown ids), else "no monitor status cycles"
+ * when the log has no STATUS frame (n_cycles == 0). Errs toward
+ * inconclusive: such a log is never reported clean. */
+const char *ig_audit_log_inconclusive(const ig_audit_log_result *res);
+
+/* The exit status of `ig-audit log` for res: 2 inconclusive (above), else
+ * 1 with any finding, else 0 (clean). */
+int ig_audit_log_exit_code(const ig_audit_log_result *res);
+
+/* report.md, findings.csv, findings.json, cycles.csv, speed.svg in dir. An
+ * inconclusive audit's report says "INCONCLUSIVE" with the reason (and
+ * findings.json "result": "inconclusive"), never clean. */
 bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, char *err, size_t err_len);
 
 const char *ig_audit_finding_class_name(ig_audit_finding_class c);

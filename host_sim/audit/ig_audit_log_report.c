@@ -9,26 +9,6 @@
 #include "host_sim/audit/ig_audit_plot.h"
 #include "host_sim/audit/ig_audit_report.h"
 
-static FILE *open_in(const char *dir, const char *name, char *err, size_t err_len)
-{
-    char path[1024];
-    if (!ig_audit_path(path, sizeof path, dir, name)) {
-        (void)snprintf(err, err_len, "--out: path too long");
-        return NULL;
-    }
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        (void)snprintf(err, err_len, "--out: cannot write %s", path);
-    }
-    return f;
-}
-
-static bool close_ok(FILE *f, bool ok)
-{
-    ok = (ferror(f) == 0) && ok;
-    return (fclose(f) == 0) && ok;
-}
-
 static const char *basis_name(ig_monitor_basis b)
 {
     return (b == IG_MONITOR_BASIS_ISO) ? "ISO/TS 15066 Annex A"
@@ -42,12 +22,24 @@ static void write_md(FILE *f, const ig_audit_log_result *res)
     char now[32];
     ig_audit_now_utc(now, sizeof now);
     const uint64_t total = ig_audit_log_total_findings(res);
+    const char *why = ig_audit_log_inconclusive(res);
     fprintf(f, "# Log audit: %s\n\nWritten by `ig-audit log` on %s. How to read it: docs/audit.md.\n\n",
             res->file_name, now);
-    fprintf(f, "**Result: %s** (%llu limit, %llu safe-stop, %llu protection findings).\n\n",
-            (total == 0u) ? "clean, no finding" : "FINDINGS", (unsigned long long)res->n_findings[IG_AUDIT_FIND_LIMIT],
-            (unsigned long long)res->n_findings[IG_AUDIT_FIND_STOP],
-            (unsigned long long)res->n_findings[IG_AUDIT_FIND_PROTECTION]);
+    if (why != NULL) {
+        /* nothing was checked: never "clean" (docs/audit.md, Input) */
+        fprintf(f, "**Result: INCONCLUSIVE: %s.** The log holds nothing the audit can check: it shows neither that "
+                   "the monitor kept its limits nor that it broke them (%llu limit, %llu safe-stop, %llu protection "
+                   "findings).\n\n",
+                why, (unsigned long long)res->n_findings[IG_AUDIT_FIND_LIMIT],
+                (unsigned long long)res->n_findings[IG_AUDIT_FIND_STOP],
+                (unsigned long long)res->n_findings[IG_AUDIT_FIND_PROTECTION]);
+    } else {
+        fprintf(f, "**Result: %s** (%llu limit, %llu safe-stop, %llu protection findings).\n\n",
+                (total == 0u) ? "clean, no finding" : "FINDINGS",
+                (unsigned long long)res->n_findings[IG_AUDIT_FIND_LIMIT],
+                (unsigned long long)res->n_findings[IG_AUDIT_FIND_STOP],
+                (unsigned long long)res->n_findings[IG_AUDIT_FIND_PROTECTION]);
+    }
     fprintf(f, "## Inputs\n\n| input | value |\n|---|---|\n");
     fprintf(f, "| log | `%s`: %llu lines, %llu frames, %llu lines skipped, %.6f .. %.6f s |\n", res->file_name,
             (unsigned long long)res->lines, (unsigned long long)res->records, (unsigned long long)res->skipped,
@@ -128,13 +120,13 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
     if (!ig_audit_mkdir(dir, err, err_len)) {
         return false;
     }
-    FILE *f = open_in(dir, "report.md", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "report.md", err, err_len);
     if (f == NULL) {
         return false;
     }
     write_md(f, res);
-    bool ok = close_ok(f, true);
-    f = open_in(dir, "findings.csv", err, err_len);
+    bool ok = ig_audit_close_ok(f, true);
+    f = ig_audit_open_in(dir, "findings.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -153,8 +145,8 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
         }
         fprintf(f, "\"\n");
     }
-    ok = close_ok(f, ok);
-    f = open_in(dir, "findings.json", err, err_len);
+    ok = ig_audit_close_ok(f, ok);
+    f = ig_audit_open_in(dir, "findings.json", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -164,6 +156,14 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
     ig_audit_json_str(f, res->opts.robot->name);
     fprintf(f, ",\n  \"model_version\": ");
     ig_audit_json_str(f, IG_COLLISION_MODEL_VERSION);
+    const char *why = ig_audit_log_inconclusive(res);
+    fprintf(f, ",\n  \"result\": \"%s\",\n  \"inconclusive_reason\": ",
+            (why != NULL) ? "inconclusive" : ((ig_audit_log_total_findings(res) == 0u) ? "clean" : "findings"));
+    if (why != NULL) {
+        ig_audit_json_str(f, why);
+    } else {
+        fputs("null", f);
+    }
     fprintf(f, ",\n  \"cycles\": %llu,\n  \"counts\": {\"limit\": %llu, \"safe_stop\": %llu, \"protection\": %llu},\n"
                "  \"findings\": [",
             (unsigned long long)res->n_cycles, (unsigned long long)res->n_findings[0],
@@ -185,8 +185,8 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
         fprintf(f, "}");
     }
     fprintf(f, "\n  ]\n}\n");
-    ok = close_ok(f, ok);
-    f = open_in(dir, "cycles.csv", err, err_len);
+    ok = ig_audit_close_ok(f, ok);
+    f = ig_audit_open_in(dir, "cycles.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -219,7 +219,7 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
             ratio[k] = worst;
         }
     }
-    ok = close_ok(f, ok);
+    ok = ig_audit_close_ok(f, ok);
     if ((t != NULL) && (ratio != NULL)) {
         ig_audit_plot pl;
         ig_audit_plot_init(&pl, "Commanded speed + allowance over allowed speed (worst point, per cycle)", "cycle",

@@ -5,7 +5,8 @@
  *   ig-audit log FILE.log --robot R [--config FILE] [--profile native|cia402]
  *                   [--rate HZ] [--out DIR] [--quiet]
  * Bad arguments: one line naming the argument, exit 2. design: exit 0.
- * log: exit 0 clean, 1 findings, 2 unreadable input (FILE:LINE: reason). */
+ * log: exit 0 clean, 1 findings, 2 unreadable input (FILE:LINE: reason) or
+ * an inconclusive log (FILE: no frames / FILE: no monitor status cycles). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -241,6 +242,14 @@ static int cmd_log(int argc, char **argv)
         ig_audit_log_free(&res);
         return 2;
     }
+    const char *why = ig_audit_log_inconclusive(&res);
+    if (why != NULL) {
+        /* nothing to check is not "clean": one line, exit 2 (the report
+         * just written says INCONCLUSIVE, so no stale clean one remains) */
+        fprintf(stderr, "ig-audit log: %s: %s\n", file, why);
+        ig_audit_log_free(&res);
+        return 2;
+    }
     const uint64_t n = ig_audit_log_total_findings(&res);
     printf("ig-audit log: %s: %llu cycles, %llu findings (%llu limit, %llu safe stop, %llu protection); report in "
            "%s/report.md\n",
@@ -251,8 +260,9 @@ static int cmd_log(int argc, char **argv)
         printf("  cycle %llu (line %llu): %s: %s\n", (unsigned long long)x->cycle, (unsigned long long)x->line,
                ig_audit_finding_class_name(x->cls), x->what);
     }
+    const int rc = ig_audit_log_exit_code(&res);
     ig_audit_log_free(&res);
-    return (n == 0u) ? 0 : 1;
+    return rc;
 }
 
 int main(int argc, char **argv)

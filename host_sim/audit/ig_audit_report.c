@@ -30,6 +30,26 @@ bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name)
     return (n > 0) && ((size_t)n < len);
 }
 
+FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_len)
+{
+    char path[1024];
+    if (!ig_audit_path(path, sizeof path, dir, name)) {
+        (void)snprintf(err, err_len, "--out: path too long");
+        return NULL;
+    }
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        (void)snprintf(err, err_len, "--out: cannot write %s", path);
+    }
+    return f;
+}
+
+bool ig_audit_close_ok(FILE *f, bool ok)
+{
+    ok = (ferror(f) == 0) && ok;
+    return (fclose(f) == 0) && ok;
+}
+
 const char *ig_audit_num(char *buf, size_t len, double x, int decimals)
 {
     if (!isfinite(x)) {

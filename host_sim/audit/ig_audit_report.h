@@ -19,6 +19,14 @@ bool ig_audit_mkdir(const char *dir, char *err, size_t err_len);
 /* dir + "/" + name into buf; false if it does not fit. */
 bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name);
 
+/* fopen(dir/name, "w"); NULL with "--out: ..." in err if the path does not
+ * fit or the file cannot be created. */
+FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_len);
+
+/* Closes f; true only if ok, f had no write error and fclose succeeded
+ * (so a full disk is not reported as a written report). */
+bool ig_audit_close_ok(FILE *f, bool ok);
+
 /* A number for Markdown/CSV: "%.*f", or "-" when not finite. */
 const char *ig_audit_num(char *buf, size_t len, double x, int decimals);
 

@@ -11,6 +11,10 @@
  * --dq (default 0; positions advance by the trapezoid rule, so the
  * consistency check passes), the payload (if any) requested at standstill
  * before that, and then one step with the command --dq-cmd is printed.
+ * A region the configuration does not guard has no limit: its allowed
+ * speed, predicted force and force limit print as null (JSON) or "not
+ * guarded" / "-" (text), never as the monitor's internal "unlimited"
+ * placeholder, which would read like a real limit.
  * Exit 0 on success, 2 on bad arguments (one line naming the argument and
  * the accepted range). */
 #include "host_sim/ig_sim/ig_sim_cmds.h"
@@ -29,6 +33,43 @@ static const char *const k_region_names[IG_REGION_COUNT] = {"frontal", "nasal", 
 static const char *region_name(int r)
 {
     return ((r >= 0) && (r < (int)IG_REGION_COUNT)) ? k_region_names[r] : "none";
+}
+
+/* "key": value per region, null where the region is not guarded */
+static void json_regions(const ig_monitor_config *cfg, const float v[IG_REGION_COUNT])
+{
+    printf("{");
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        printf("%s\"%s\": ", (r > 0) ? ", " : "", region_name(r));
+        if (cfg->region_guarded[r]) {
+            printf("%.9g", (double)v[r]);
+        } else {
+            printf("null");
+        }
+    }
+    printf("}");
+}
+
+/* a point's allowed speed, null when no guarded region applies to it (no
+ * limit, not the "unlimited" placeholder) */
+static void json_limit(const ig_monitor_point_out *po)
+{
+    if (po->region_active_mask != 0u) {
+        printf("%.9g", (double)po->v_allowed_m_s);
+    } else {
+        printf("null");
+    }
+}
+
+/* the same for the text tables: "none" when no guarded region applies */
+static const char *text_limit(const ig_monitor_point_out *po, char *buf, size_t len)
+{
+    if (po->region_active_mask != 0u) {
+        (void)snprintf(buf, len, "%.4f", (double)po->v_allowed_m_s);
+    } else {
+        (void)snprintf(buf, len, "none");
+    }
+    return buf;
 }
 
 static void usage(FILE *f)
@@ -70,9 +111,14 @@ static int parse_list(const char *s, double *out, int max)
     return n;
 }
 
-static void print_json(const ig_robot_desc *d, const ig_monitor_outputs *o, int deciding)
+static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, const ig_monitor_outputs *o, int deciding)
 {
     printf("{\n  \"robot\": \"%s\",\n", d->name);
+    printf("  \"region_guarded\": {");
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        printf("%s\"%s\": %s", (r > 0) ? ", " : "", region_name(r), cfg->region_guarded[r] ? "true" : "false");
+    }
+    printf("},\n");
     printf("  \"state\": \"%s\",\n  \"fault\": \"%s\",\n", ig_monitor_state_name(o->state), ig_monitor_fault_name(o->fault));
     printf("  \"stop_output\": %s,\n", o->stop_output ? "true" : "false");
     printf("  \"alpha\": %.9g,\n", (double)o->alpha);
@@ -86,13 +132,13 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_outputs *o, int 
     const ig_monitor_point_out *dp = &o->point[deciding];
     printf("  \"deciding_point\": \"%s\",\n", d->points[deciding].name);
     printf("  \"reflected_mass_kg\": %.9g,\n", (double)dp->reflected_mass_kg);
-    printf("  \"v_allowed_m_s\": %.9g,\n", (double)dp->v_allowed_m_s);
+    printf("  \"v_allowed_m_s\": ");
+    json_limit(dp);
+    printf(",\n");
     printf("  \"impact_speed_m_s\": %.9g,\n", (double)dp->impact_speed_m_s);
-    printf("  \"predicted_force_N\": {");
-    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
-        printf("%s\"%s\": %.9g", (r > 0) ? ", " : "", region_name(r), (double)o->predicted_force_N[r]);
-    }
-    printf("},\n  \"payload_status\": %d,\n  \"payload_mass_kg\": %.9g,\n", (int)o->payload_status,
+    printf("  \"predicted_force_N\": ");
+    json_regions(cfg, o->predicted_force_N);
+    printf(",\n  \"payload_status\": %d,\n  \"payload_mass_kg\": %.9g,\n", (int)o->payload_status,
            (double)o->payload_mass_kg);
     printf("  \"dq_out_rad_s\": [");
     for (int j = 0; j < (int)d->n_joints; j++) {
@@ -105,10 +151,11 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_outputs *o, int 
                po->monitored ? "true" : "false", (double)po->pos_m[0], (double)po->pos_m[1], (double)po->pos_m[2]);
         printf("\"speed_meas_m_s\": %.9g, \"speed_cmd_m_s\": %.9g, \"speed_clamped_m_s\": %.9g, "
                "\"allowance_m_s\": %.9g, \"impact_speed_m_s\": %.9g, \"reflected_mass_kg\": %.9g, "
-               "\"v_allowed_m_s\": %.9g, \"alpha\": %.9g, \"limiting_region\": ",
+               "\"v_allowed_m_s\": ",
                (double)po->speed_meas_m_s, (double)po->speed_cmd_m_s, (double)po->speed_clamped_m_s,
-               (double)po->allowance_m_s, (double)po->impact_speed_m_s, (double)po->reflected_mass_kg,
-               (double)po->v_allowed_m_s, (double)po->alpha);
+               (double)po->allowance_m_s, (double)po->impact_speed_m_s, (double)po->reflected_mass_kg);
+        json_limit(po);
+        printf(", \"alpha\": %.9g, \"limiting_region\": ", (double)po->alpha);
         if (po->limiting_region >= 0) {
             printf("\"%s\", ", region_name(po->limiting_region));
         } else {
@@ -119,31 +166,26 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_outputs *o, int 
             printf("%s\"%s\": %s", (r > 0) ? ", " : "", region_name(r),
                    (((po->region_active_mask >> r) & 1u) != 0u) ? "true" : "false");
         }
-        printf("}, \"predicted_force_N\": {");
-        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
-            printf("%s\"%s\": %.9g", (r > 0) ? ", " : "", region_name(r), (double)po->predicted_force_N[r]);
-        }
-        printf("}, \"force_limit_N\": {");
-        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
-            printf("%s\"%s\": %.9g", (r > 0) ? ", " : "", region_name(r), (double)po->force_limit_N[r]);
-        }
-        printf("}, \"allowed_speed_m_s\": {");
-        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
-            printf("%s\"%s\": %.9g", (r > 0) ? ", " : "", region_name(r), (double)po->allowed_speed_m_s[r]);
-        }
-        printf("}}%s\n", (p + 1 < (int)d->n_points) ? "," : "");
+        printf("}, \"predicted_force_N\": ");
+        json_regions(cfg, po->predicted_force_N);
+        printf(", \"force_limit_N\": ");
+        json_regions(cfg, po->force_limit_N);
+        printf(", \"allowed_speed_m_s\": ");
+        json_regions(cfg, po->allowed_speed_m_s);
+        printf("}%s\n", (p + 1 < (int)d->n_points) ? "," : "");
     }
     printf("  ]\n}\n");
 }
 
-static void print_text(const ig_robot_desc *d, const ig_monitor_outputs *o, int deciding)
+static void print_text(const ig_robot_desc *d, const ig_monitor_config *cfg, const ig_monitor_outputs *o, int deciding)
 {
     printf("robot %s: state %s, fault %s, stop output %s\n", d->name, ig_monitor_state_name(o->state),
            ig_monitor_fault_name(o->fault), o->stop_output ? "asserted" : "released");
     printf("alpha %.6f  limiting point %s  limiting region %s\n", (double)o->alpha,
            (o->limiting_point >= 0) ? d->points[o->limiting_point].name : "none", region_name(o->limiting_region));
-    printf("deciding point %s: reflected mass %.4f kg, v_allowed %.4f m/s\n", d->points[deciding].name,
-           (double)o->point[deciding].reflected_mass_kg, (double)o->point[deciding].v_allowed_m_s);
+    char lim[32];
+    printf("deciding point %s: reflected mass %.4f kg, v_allowed %s m/s\n", d->points[deciding].name,
+           (double)o->point[deciding].reflected_mass_kg, text_limit(&o->point[deciding], lim, sizeof lim));
     printf("dq_out rad/s:");
     for (int j = 0; j < (int)d->n_joints; j++) {
         printf(" %.6f", (double)o->dq_out_rad_s[j]);
@@ -152,11 +194,34 @@ static void print_text(const ig_robot_desc *d, const ig_monitor_outputs *o, int 
            "v_allow", "alpha", "region", "force N (frontal nasal larynx chest)");
     for (int p = 0; p < (int)d->n_points; p++) {
         const ig_monitor_point_out *po = &o->point[p];
-        printf("%-10s %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %6.4f  %-8s %.1f %.1f %.1f %.1f\n", d->points[p].name,
+        printf("%-10s %9.4f %9.4f %9.4f %9.4f %9.4f %9s %6.4f  %-8s", d->points[p].name,
                (double)po->reflected_mass_kg, (double)po->speed_meas_m_s, (double)po->speed_cmd_m_s,
-               (double)po->speed_clamped_m_s, (double)po->impact_speed_m_s, (double)po->v_allowed_m_s,
-               (double)po->alpha, region_name(po->limiting_region), (double)po->predicted_force_N[0],
-               (double)po->predicted_force_N[1], (double)po->predicted_force_N[2], (double)po->predicted_force_N[3]);
+               (double)po->speed_clamped_m_s, (double)po->impact_speed_m_s, text_limit(po, lim, sizeof lim),
+               (double)po->alpha, region_name(po->limiting_region));
+        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+            if (cfg->region_guarded[r]) {
+                printf(" %.1f", (double)po->predicted_force_N[r]);
+            } else {
+                printf(" -");
+            }
+        }
+        printf("\n");
+    }
+    printf("allowed speed m/s per region (worst guarded contact case):\n%-10s", "point");
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        printf(" %12s", region_name(r));
+    }
+    printf("\n");
+    for (int p = 0; p < (int)d->n_points; p++) {
+        printf("%-10s", d->points[p].name);
+        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+            if (cfg->region_guarded[r]) {
+                printf(" %12.4f", (double)o->point[p].allowed_speed_m_s[r]);
+            } else {
+                printf(" %12s", "not guarded");
+            }
+        }
+        printf("\n");
     }
 }
 
@@ -343,9 +408,9 @@ int ig_sim_cmd_limit(int argc, char **argv)
         deciding = out.limiting_point;
     }
     if (json) {
-        print_json(d, &out, deciding);
+        print_json(d, &cfg, &out, deciding);
     } else {
-        print_text(d, &out, deciding);
+        print_text(d, &cfg, &out, deciding);
     }
     return 0;
 }

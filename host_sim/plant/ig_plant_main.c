@@ -50,7 +50,8 @@
  *   ig-plant: result cycles=N ran=0|1 first_fault_s=T stop_state_ms=X
  *     stop_output_ms=X clamped=N unanswered_max=N contact=REGION|none ...
  *     overruns=N timeouts=N wall_s=W syscalls=N expect=pass|fail|none
- * (times -1 when not reached; overruns: rt cycles that missed their
+ * (stop_state_ms: the monitor left RUN, or every drive's command watchdog
+ * expired; times -1 when not reached; overruns: rt cycles that missed their
  * deadline; timeouts: sync waits that expired) and exits 0 when the
  * scenario's expectations hold, 1 when not, 2 for bad arguments or an
  * interface that cannot be opened. */
@@ -494,6 +495,17 @@ int main(int argc, char **argv)
                 }
             }
             ig_plant_cycle_end(&g_plant, &rx);
+            /* a stalled monitor stops nothing itself: the drives' own
+             * communication watchdogs do (no command for cmd_timeout_s) */
+            if (fault_started && t_stop_state < 0.0) {
+                bool all_timed_out = true;
+                for (uint8_t j = 0; j < robot->n_joints; j++) {
+                    all_timed_out = all_timed_out && g_plant.drive[j].cmd_age_s > g_plant.drive[j].p.cmd_timeout_s;
+                }
+                if (all_timed_out) {
+                    t_stop_state = g_plant.t_s - g_plant.first_fault_s;
+                }
+            }
             t_s = g_plant.t_s;
             if (trace != NULL || view) {
                 const ig_native_diag_point *dp = &g_wire.diag_point[0];

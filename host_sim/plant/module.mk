@@ -5,6 +5,8 @@ PLANT_LIB_SRCS := $(addprefix host_sim/plant/,ig_plant_rng.c ig_plant_scenario.c
                   ig_plant_human.c ig_plant_motion.c ig_plant_contact.c ig_plant.c ig_plant_wire.c ig_plant_canio.c \
                   ig_plant_lockstep.c)
 HOST_SRCS += $(PLANT_LIB_SRCS)
+# the monitor's bus-synchronous cycle source (impactguard --tick sync), host code
+HOST_SRCS += firmware/targets/linux/ig_tick_sync.c
 FUZZ_TARGETS += scenario
 
 # build/ig-plant (over SocketCAN) and build/ig-demo (in-process lockstep).

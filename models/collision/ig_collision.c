@@ -8,10 +8,15 @@
  *   q3 th3   head angle relative to the neck, about the O.C. (> 0: flexion)
  *   q4 x4    sternum compression relative to the torso (along the torso normal)
  *   q5 x5    Maxwell-node compression relative to the torso
- * The robot is decoupled in the mass matrix (eq. 6); the human's 5x5 mass
- * matrix comes from the kinetic energy of the bodies (Lagrange, eq. 6):
- *   M = I_H e1 e1' + sum_points m J'J + sum_bodies I w'w,
- * and the velocity-product terms from the point accelerations' J-dot*q-dot. */
+ * The robot is decoupled in the mass matrix (eq. 6). The human's equations
+ * (Lagrange, eq. 6) are written in closed form in the absolute link angles
+ * phi1 = th1, phi2 = th1 + th2, phi3 = phi2 + th3, where the mass matrix of
+ * the chain is the textbook one (M_ij = const * cos(phi_i - phi_j)), and
+ * the joint torques of the relative joints enter as action/reaction pairs;
+ * the state stays in the relative angles (th = T^-1 phi). The sternum and
+ * node couple to the torso angle only through a constant term (-m l_cs), so
+ * they are eliminated exactly (Schur complement on phi1) and every
+ * evaluation is one closed-form 3x3 symmetric solve. */
 #include "models/collision/ig_collision.h"
 
 #include "models/collision/ig_injury.h"
@@ -21,36 +26,84 @@
 #include <string.h>
 
 #define NQ 6
-#define NH 5
+#define NY (2 * NQ)
 #define G0 9.80665 /* g for "multiples of g" (the paper's 9.8 rounds this) */
-#define SAMPLE_DT_S 1e-4 /* the injury criteria run on 10 kHz samples (SAE J211 class rates) */
 #define X_TOUCH_M (-0.30) /* paper Sec. 4.1 */
 #define IG_PI_LOCAL 3.14159265358979323846
 #define BRAKE_V_EPS_M_S 1e-3 /* Coulomb brake regularised below 1 mm/s (deterministic, no event logic) */
+
+/* The fixed step of a run (docs/model.md, "Integrator"; ig_collision_step_s):
+ * the largest step that divides the 3 ms a3ms window (so every criterion's
+ * window is a whole number of samples and halving p->step_s halves it
+ * exactly), is no larger than p->step_s, and keeps
+ *   h * omega_u <= STEP_OMEGA_H        for the lightly damped oscillations
+ *       (contact spring against the robot and the body's effective mass at
+ *       the contact; the chain's joint springs),
+ *   h * omega_d <= STEP_OMEGA_DAMPED_H for the chest's heavily damped ones
+ *       (sternum between contact, k_r and the Maxwell node: damping ratio
+ *       about 0.9 from c_b and c_ve, so their errors decay instead of adding up),
+ *   h * c / m   <= STEP_RATE_H         for every first-order element
+ *       (sternum and node dampers, neck dampers, the brake's regularisation).
+ * As fractions of the period 2 pi / omega: h <= T / 79 (light damping) and
+ * h <= T / 21 (chest). The omega^2 are upper bounds (Weyl: the largest
+ * eigenvalue of a sum of positive semi-definite stiffnesses is at most the
+ * sum of theirs): k_c / mu with the body's effective mass 1 / (n' J M^-1 J' n)
+ * at the initial posture, plus trace(M^-1 K) of the joint springs (>= their
+ * largest eigenvalue), plus the chest springs over the sternum and node
+ * masses. The three constants were chosen from the convergence study in
+ * docs/model.md (halving the step changes no index by more than 0.15 % in
+ * tests/property/test_collision_convergence.c). */
+#define STEP_OMEGA_H 0.08
+#define STEP_OMEGA_DAMPED_H 0.3
+#define STEP_RATE_H 1.0
+#define STEP_WINDOW_S 0.003 /* a3ms window: the step divides it */
 
 typedef struct {
     const ig_collision_params *p;
     ig_region site;
     bool clamped;
-    double m_r;         /* reflected robot mass */
-    double v_cmd;       /* commanded speed */
-    double kp, kd;      /* drive gains */
-    double pe0[2];      /* robot sphere centre at first touch */
-    double n0[2];       /* contact normal at first touch (robot -> body) */
-    double pi0[2];      /* body contact point at the initial posture */
-    double t_stop;      /* clamped: drive off, brake on from here (inf until detected) */
+    bool chest_site;   /* the sternum and node move (chest impacts) */
+    bool head_site;    /* frontal bone or nose: the contact point is on the head */
+    double m_r;        /* reflected robot mass */
+    double inv_m_r;
+    double v_cmd;      /* commanded speed */
+    double kp, kd;     /* drive gains */
+    double x_end;      /* drive target */
+    double pe0[2];     /* robot sphere centre at first touch */
+    double n0[2];      /* contact normal at first touch (robot -> body) */
+    double pi0[2];     /* body contact point at the initial posture */
+    double t_stop;     /* clamped: drive off, brake on from here (inf until detected) */
+    bool braking;      /* t_stop passed: the integrator splits the step at t_stop */
+    double brake_N;    /* m_r * brake deceleration */
+    /* the site */
+    double k_c, radius_sum, lever;
+    /* chain constants (absolute angles): M11 = m11_0 + m4 x4^2 + m5 x5^2
+     * (sternum and node eliminated: m11_0 excludes their (m4 + m5) l_cs^2
+     * when they move, includes it when they ride rigidly on the torso) */
+    double m11_0, mA, mB, mC, m22, m33; /* M12 = mA c21, M13 = mB c31, M23 = mC c32 */
+    double g1, g2, g3;                  /* gravity torques: -g_k cos(phi_k) */
+    double L1, L2, l3, lcs, la;
+    double m3, m4, m5, inv_m4, inv_m5;
+    double g;
 } sim_ctx;
 
 /* What one evaluation of the dynamics yields besides the derivative. */
 typedef struct {
     double force_N;        /* contact force magnitude */
+    double delta_m;        /* contact penetration (> 0 in contact) */
+    double delta_rate_m_s; /* its rate */
     double head_acc[2];
     double chest_acc[2];
     double neck_axial_N;   /* > 0 compression */
     double neck_shear_N;
     double neck_moment_Nm; /* > 0 flexion */
-    double drive_N;
 } observables;
+
+/* max without libm's NaN rules (fmax is a call; inputs here are finite) */
+static double max_d(double a, double b)
+{
+    return (b > a) ? b : a;
+}
 
 static double neck_k(const ig_collision_params *p, double ang, double rate)
 {
@@ -76,159 +129,143 @@ static double chest_kr_force(const ig_collision_params *p, double x)
     return p->chest_kr_low_N_m * knee + p->chest_kr_high_N_m * (x - knee);
 }
 
-static void rot90(const double v[2], double out[2])
+/* Drive (PD on the reference toward the target, eq. 10) until the stop,
+ * then the category-0 brake (Coulomb, regularised below 1 mm/s). */
+static double robot_force(const sim_ctx *c, double t, double x, double v)
 {
-    out[0] = -v[1];
-    out[1] = v[0];
+    const ig_collision_params *p = c->p;
+    if (!c->braking) {
+        double x_ref = X_TOUCH_M + c->v_cmd * t;
+        double v_ref = c->v_cmd;
+        if (x_ref >= c->x_end) {
+            x_ref = c->x_end;
+            v_ref = 0.0;
+        }
+        double f_drive = c->kp * (x_ref - x) + c->kd * (v_ref - v);
+        if (p->drive_force_max_N > 0.0) {
+            f_drive = fmax(-p->drive_force_max_N, fmin(p->drive_force_max_N, f_drive));
+        }
+        return f_drive;
+    }
+    double sat = v / BRAKE_V_EPS_M_S;
+    sat = (sat > 1.0) ? 1.0 : ((sat < -1.0) ? -1.0 : sat);
+    return -c->brake_N * sat;
 }
 
-/* Adds m J'J (J: 2 x NH) into M and m J'(f/m - b) into Q. */
-static void add_point(double M[NH][NH], double Q[NH], double m, double J[2][NH], const double b[2],
-                      const double f[2])
+/* Contact (eq. 7-8) between the robot sphere (centre pe) and the body
+ * sphere (centre = contact point pi), with their velocities; returns the
+ * force vector on the body and fills the observables' contact part. */
+static void contact_force(const sim_ctx *c, const double pi_[2], const double vi[2], double x_r, double v_r,
+                          double f[2], observables *obs)
 {
-    for (int i = 0; i < NH; i++) {
-        double ji0 = J[0][i];
-        double ji1 = J[1][i];
-        if ((ji0 == 0.0) && (ji1 == 0.0)) {
-            continue;
-        }
-        Q[i] += ji0 * (f[0] - m * b[0]) + ji1 * (f[1] - m * b[1]);
-        for (int j = 0; j < NH; j++) {
-            M[i][j] += m * (ji0 * J[0][j] + ji1 * J[1][j]);
-        }
+    double dx = pi_[0] - (c->pe0[0] + (x_r - X_TOUCH_M));
+    double dy = pi_[1] - c->pe0[1];
+    double dist = sqrt(dx * dx + dy * dy);
+    double delta = c->radius_sum - dist;
+    double nx = c->n0[0], ny = c->n0[1];
+    if (dist > 0.0) {
+        double inv_dist = 1.0 / dist;
+        nx = dx * inv_dist;
+        ny = dy * inv_dist;
+    }
+    if (c->clamped && ((dx * c->n0[0] + dy * c->n0[1]) < 0.0)) {
+        /* Body fixed and the robot sphere's centre past the body sphere's
+         * (penetration beyond R_e + R_i, only at extreme inputs): keep eq. 7
+         * monotone (delta grows on, force along the initial normal), never
+         * let the force fall because the spheres overlap "through" each
+         * other. (A free body can legitimately slide away under the robot.) */
+        delta = c->radius_sum + dist;
+        nx = c->n0[0];
+        ny = c->n0[1];
+    }
+    double fc = (delta > 0.0) ? c->k_c * delta : 0.0;
+    f[0] = fc * nx;
+    f[1] = fc * ny;
+    if (obs != NULL) {
+        obs->force_N = fc;
+        obs->delta_m = delta;
+        /* d delta / dt = -n . (v_i - v_e) */
+        obs->delta_rate_m_s = -(nx * (vi[0] - v_r) + ny * vi[1]);
     }
 }
-
-/* Solves M x = Q in place (Q -> x) for the unlocked DOFs by Cholesky;
- * locked DOFs get 0. M is symmetric positive definite for valid params. */
-static void solve_spd(double M[NH][NH], double Q[NH], const bool lock[NH])
-{
-    int idx[NH];
-    int n = 0;
-    for (int i = 0; i < NH; i++) {
-        if (!lock[i]) {
-            idx[n++] = i;
-        }
-    }
-    double L[NH][NH];
-    for (int a = 0; a < n; a++) {
-        for (int b = 0; b <= a; b++) {
-            double s = M[idx[a]][idx[b]];
-            for (int k = 0; k < b; k++) {
-                s -= L[a][k] * L[b][k];
-            }
-            if (a == b) {
-                L[a][a] = sqrt(fmax(s, 1e-300));
-            } else {
-                L[a][b] = s / L[b][b];
-            }
-        }
-    }
-    double y[NH];
-    for (int a = 0; a < n; a++) {
-        double s = Q[idx[a]];
-        for (int k = 0; k < a; k++) {
-            s -= L[a][k] * y[k];
-        }
-        y[a] = s / L[a][a];
-    }
-    for (int a = n - 1; a >= 0; a--) {
-        double s = y[a];
-        for (int k = a + 1; k < n; k++) {
-            s -= L[k][a] * y[k];
-        }
-        y[a] = s / L[a][a];
-    }
-    for (int i = 0; i < NH; i++) {
-        Q[i] = 0.0;
-    }
-    for (int a = 0; a < n; a++) {
-        Q[idx[a]] = y[a];
-    }
-}
-
-/* The dynamics: y = (q, qdot) at time t -> dy; obs filled if non-NULL. */
-static double robot_force(const sim_ctx *c, double t, const double *q, const double *v, double *f_drive_out);
 
 /* Constrained human (Sec. 4.1: theta_h1 = 90 deg, theta_h2 = theta_h3 = 0):
- * only the robot, the sternum and the Maxwell node move, along x. Same
- * equations as dynamics() with the torso fixed, without the rotating
- * kinematics. */
-static void dynamics_clamped(const sim_ctx *c, double t, const double y[2 * NQ], double dy[2 * NQ],
-                             observables *obs)
+ * only the robot, the sternum and the Maxwell node move, along x. */
+static void dynamics_clamped(const sim_ctx *c, double t, const double y[NY], double dy[NY], observables *obs)
 {
     const ig_collision_params *p = c->p;
     const double *q = y;
     const double *v = y + NQ;
-    const ig_collision_site *st = &p->site[c->site];
     double pi_[2] = {c->pi0[0], c->pi0[1]};
-    if (c->site == IG_REGION_CHEST) {
+    double vi[2] = {0.0, 0.0};
+    if (c->chest_site) {
         pi_[0] += q[4]; /* the sternum, -x4 a1 with a1 = (-1, 0) */
+        vi[0] = v[4];
     }
-    double pe[2] = {c->pe0[0] + (q[0] - X_TOUCH_M), c->pe0[1]};
-    double dvec[2] = {pi_[0] - pe[0], pi_[1] - pe[1]};
-    double dist = sqrt(dvec[0] * dvec[0] + dvec[1] * dvec[1]);
-    double delta = st->radius_sum_m - dist;
-    double nx = (dist > 0.0) ? dvec[0] / dist : c->n0[0];
-    double ny = (dist > 0.0) ? dvec[1] / dist : c->n0[1];
-    if ((dvec[0] * c->n0[0] + dvec[1] * c->n0[1]) < 0.0) {
-        delta = st->radius_sum_m + dist; /* see dynamics(): monotone past the centre */
-        nx = c->n0[0];
-        ny = c->n0[1];
-    }
-    double fc = (delta > 0.0) ? st->stiffness_N_m * delta : 0.0;
-    double fx = fc * nx;
+    double f[2];
+    contact_force(c, pi_, vi, q[0], v[0], f, obs);
     double cb = (v[4] >= 0.0) ? p->chest_cb_compress_Ns_m : p->chest_cb_recover_Ns_m;
     double f_voigt = chest_kr_force(p, q[4]) + cb * v[4];
     double f_damp = p->chest_cve_Ns_m * (v[4] - v[5]);
-    double f_st = -f_voigt - f_damp + ((c->site == IG_REGION_CHEST) ? fx : 0.0);
-    double f_drive = 0.0;
-    double f_robot = robot_force(c, t, q, v, &f_drive);
-    for (int i = 0; i < NQ; i++) {
-        dy[i] = (i >= 1 && i <= 3) ? 0.0 : v[i];
-        dy[NQ + i] = 0.0;
-    }
-    dy[NQ + 0] = (f_robot - fx) / c->m_r;
-    dy[NQ + 4] = f_st / p->sternum_mass_kg;
-    dy[NQ + 5] = (f_damp - p->chest_kve_N_m * q[5]) / p->node_mass_kg;
-    (void)ny;
+    double f_st = -f_voigt - f_damp + (c->chest_site ? f[0] : 0.0);
+    double f_robot = robot_force(c, t, q[0], v[0]);
+    dy[0] = v[0];
+    dy[1] = 0.0;
+    dy[2] = 0.0;
+    dy[3] = 0.0;
+    dy[4] = v[4];
+    dy[5] = v[5];
+    dy[NQ + 0] = (f_robot - f[0]) * c->inv_m_r;
+    dy[NQ + 1] = 0.0;
+    dy[NQ + 2] = 0.0;
+    dy[NQ + 3] = 0.0;
+    dy[NQ + 4] = f_st * c->inv_m4;
+    dy[NQ + 5] = (f_damp - p->chest_kve_N_m * q[5]) * c->inv_m5;
     if (obs != NULL) {
-        memset(obs, 0, sizeof *obs);
-        obs->force_N = fc;
-        obs->drive_N = f_robot;
-        (void)f_drive;
+        obs->head_acc[0] = obs->head_acc[1] = 0.0;
+        obs->chest_acc[0] = obs->chest_acc[1] = 0.0;
+        obs->neck_axial_N = obs->neck_shear_N = obs->neck_moment_Nm = 0.0;
     }
 }
 
-/* Drive (PD on the reference toward the target, eq. 10) until the stop,
- * then the category-0 brake (Coulomb, regularised below 1 mm/s). */
-static double robot_force(const sim_ctx *c, double t, const double *q, const double *v, double *f_drive_out)
+/* sin and cos for |x| <= pi/4 by their Taylor series to x^15 / x^16
+ * (truncation < 5e-17, i.e. below double rounding), else libm. The model's
+ * angles are small offsets (neck, head) or near 90 deg (torso, passed as
+ * the offset from 90 deg), so the polynomial is the path taken; it replaces
+ * libm's sincos, a third of a run's time. Pure arithmetic: deterministic. */
+static void sincos_small(double x, double *s, double *c)
 {
-    const ig_collision_params *p = c->p;
-    double x_end = X_TOUCH_M + p->approach_distance_m;
-    double x_ref = X_TOUCH_M + c->v_cmd * t;
-    double v_ref = c->v_cmd;
-    if (x_ref >= x_end) {
-        x_ref = x_end;
-        v_ref = 0.0;
+    if (fabs(x) > 0.78539816339744831) {
+        *s = sin(x);
+        *c = cos(x);
+        return;
     }
-    double f_drive = 0.0;
-    double f_brake = 0.0;
-    if (t < c->t_stop) {
-        f_drive = c->kp * (x_ref - q[0]) + c->kd * (v_ref - v[0]);
-        if (p->drive_force_max_N > 0.0) {
-            f_drive = fmax(-p->drive_force_max_N, fmin(p->drive_force_max_N, f_drive));
-        }
-    } else {
-        double fb = c->m_r * p->brake_decel_m_s2;
-        double sat = fmax(-1.0, fmin(1.0, v[0] / BRAKE_V_EPS_M_S));
-        f_brake = -fb * sat;
-    }
-    *f_drive_out = f_drive;
-    return f_drive + f_brake;
+    double x2 = x * x;
+    double ps = -1.0 / 1307674368000.0;          /* -1/15! */
+    ps = ps * x2 + 1.0 / 6227020800.0;           /* 1/13! */
+    ps = ps * x2 - 1.0 / 39916800.0;             /* -1/11! */
+    ps = ps * x2 + 1.0 / 362880.0;               /* 1/9! */
+    ps = ps * x2 - 1.0 / 5040.0;
+    ps = ps * x2 + 1.0 / 120.0;
+    ps = ps * x2 - 1.0 / 6.0;
+    *s = x + x * x2 * ps;
+    double pc = 1.0 / 20922789888000.0;          /* 1/16! */
+    pc = pc * x2 - 1.0 / 87178291200.0;          /* -1/14! */
+    pc = pc * x2 + 1.0 / 479001600.0;            /* 1/12! */
+    pc = pc * x2 - 1.0 / 3628800.0;              /* -1/10! */
+    pc = pc * x2 + 1.0 / 40320.0;
+    pc = pc * x2 - 1.0 / 720.0;
+    pc = pc * x2 + 1.0 / 24.0;
+    pc = pc * x2 - 0.5;
+    *c = 1.0 + x2 * pc;
 }
 
-static void dynamics(const sim_ctx *c, double t, const double y[2 * NQ], double dy[2 * NQ], observables *obs)
+/* Unconstrained human. Absolute angles phi_k, unit vectors u_k along the
+ * links, a_k = u_k rotated by +90 deg. With relative joints the chain's
+ * point accelerations are sum_k (d p / d phi_k) phi_k'' - sum_k l_k w_k^2
+ * u_k, which gives the closed forms below (A = (m2 l2 + m3 L2) L1,
+ * B = m3 l3 L1, C = m3 L2 l3; s_ij = sin(phi_i - phi_j)). */
+static void dynamics(const sim_ctx *c, double t, const double y[NY], double dy[NY], observables *obs)
 {
     if (c->clamped) {
         dynamics_clamped(c, t, y, dy, obs);
@@ -237,231 +274,194 @@ static void dynamics(const sim_ctx *c, double t, const double y[2 * NQ], double 
     const ig_collision_params *p = c->p;
     const double *q = y;
     const double *v = y + NQ;
-    double g = p->gravity_m_s2;
 
-    double s1 = sin(q[1]), c1 = cos(q[1]);
-    double ph2 = q[1] + q[2], ph3 = ph2 + q[3];
-    double s2 = sin(ph2), c2 = cos(ph2), s3 = sin(ph3), c3 = cos(ph3);
+    double s1, c1, st2, ct2, st3, ct3, d1s, d1c;
+    sincos_small(q[1] - 0.5 * IG_PI_LOCAL, &d1s, &d1c); /* th1 = 90 deg + d */
+    s1 = d1c;
+    c1 = -d1s;
+    sincos_small(q[2], &st2, &ct2);
+    sincos_small(q[3], &st3, &ct3);
+    /* phi2 = phi1 + th2, phi3 = phi2 + th3 */
+    double c2 = c1 * ct2 - s1 * st2, s2 = s1 * ct2 + c1 * st2;
+    double c3 = c2 * ct3 - s2 * st3, s3 = s2 * ct3 + c2 * st3;
+    double c31 = ct2 * ct3 - st2 * st3, s31 = st2 * ct3 + ct2 * st3; /* cos/sin(phi3 - phi1) */
     double w1 = v[1], w2 = v[1] + v[2], w3 = w2 + v[3];
-    double u1[2] = {c1, s1}, a1[2] = {-s1, c1};
-    double u2[2] = {c2, s2}, a2[2] = {-s2, c2};
-    double u3[2] = {c3, s3}, a3[2] = {-s3, c3};
+    double w1s = w1 * w1, w2s = w2 * w2, w3s = w3 * w3;
+    double x4 = q[4], x5 = q[5];
 
-    double L1 = p->torso_length_m, L2 = p->neck_length_m;
-    double c7[2] = {L1 * c1, L1 * s1};
-    double oc[2] = {c7[0] + L2 * c2, c7[1] + L2 * s2};
-    double com2[2] = {c7[0] + p->neck_com_m * c2, c7[1] + p->neck_com_m * s2};
-    double com3[2] = {oc[0] + p->head_com_m * c3, oc[1] + p->head_com_m * s3};
-    double lcs = p->site[IG_REGION_CHEST].lever_m;
-    double p4[2] = {lcs * c1 - q[4] * a1[0], lcs * s1 - q[4] * a1[1]};
-    double p5[2] = {lcs * c1 - q[5] * a1[0], lcs * s1 - q[5] * a1[1]};
+    /* generalised forces in phi (velocity products, gravity) */
+    double Q1 = c->mA * w2s * st2 + c->mB * w3s * s31 - c->g1 * c1;
+    double Q2 = -c->mA * w1s * st2 + c->mC * w3s * st3 - c->g2 * c2;
+    double Q3 = -c->mB * w1s * s31 - c->mC * w2s * st3 - c->g3 * c3;
 
-    double M[NH][NH];
-    double Q[NH];
-    memset(M, 0, sizeof M);
-    memset(Q, 0, sizeof Q);
+    /* contact (eq. 7-8) at p_i on the site's link, generalised forces
+     * J_i' F (eq. 9b, 11, 12) */
+    double L1 = c->L1, L2 = c->L2, lv = c->lever;
+    double f[2], pi_[2], vi[2];
+    double a1[2] = {-s1, c1}, a2[2] = {-s2, c2}, a3[2] = {-s3, c3};
+    if (c->head_site) {
+        pi_[0] = L1 * c1 + L2 * c2 + lv * c3;
+        pi_[1] = L1 * s1 + L2 * s2 + lv * s3;
+        vi[0] = L1 * w1 * a1[0] + L2 * w2 * a2[0] + lv * w3 * a3[0];
+        vi[1] = L1 * w1 * a1[1] + L2 * w2 * a2[1] + lv * w3 * a3[1];
+        contact_force(c, pi_, vi, q[0], v[0], f, obs);
+        Q1 += L1 * (a1[0] * f[0] + a1[1] * f[1]);
+        Q2 += L2 * (a2[0] * f[0] + a2[1] * f[1]);
+        Q3 += lv * (a3[0] * f[0] + a3[1] * f[1]);
+    } else if (!c->chest_site) { /* larynx, eq. 11 */
+        pi_[0] = L1 * c1 + lv * c2;
+        pi_[1] = L1 * s1 + lv * s2;
+        vi[0] = L1 * w1 * a1[0] + lv * w2 * a2[0];
+        vi[1] = L1 * w1 * a1[1] + lv * w2 * a2[1];
+        contact_force(c, pi_, vi, q[0], v[0], f, obs);
+        Q1 += L1 * (a1[0] * f[0] + a1[1] * f[1]);
+        Q2 += lv * (a2[0] * f[0] + a2[1] * f[1]);
+    }
 
-    /* torso: rigid body about the fixed H-point, gravity at its COM */
-    M[0][0] += p->torso_inertia_hip_kgm2;
-    Q[0] += -p->torso_mass_kg * g * p->torso_com_m * c1;
-    /* rotational inertia of neck and head about their COMs (w = sum of rates) */
-    for (int i = 0; i < 2; i++) {
-        for (int j = 0; j < 2; j++) {
-            M[i][j] += p->neck_inertia_kgm2;
-        }
-    }
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            M[i][j] += p->head_inertia_kgm2;
-        }
-    }
-    /* Jacobians of the point masses (columns th1, th2, th3, x4, x5):
-     * d p / d th_j = rot90(p - joint_j) for the joints proximal to p. */
-    double J2[2][NH], J3[2][NH], J4[2][NH], J5[2][NH], r[2];
-    memset(J2, 0, sizeof J2);
-    memset(J3, 0, sizeof J3);
-    memset(J4, 0, sizeof J4);
-    memset(J5, 0, sizeof J5);
-    rot90(com2, r);
-    J2[0][0] = r[0];
-    J2[1][0] = r[1];
-    J2[0][1] = -p->neck_com_m * s2;
-    J2[1][1] = p->neck_com_m * c2;
-    rot90(com3, r);
-    J3[0][0] = r[0];
-    J3[1][0] = r[1];
-    double d2[2] = {com3[0] - c7[0], com3[1] - c7[1]};
-    J3[0][1] = -d2[1];
-    J3[1][1] = d2[0];
-    J3[0][2] = -p->head_com_m * s3;
-    J3[1][2] = p->head_com_m * c3;
-    rot90(p4, r);
-    J4[0][0] = r[0];
-    J4[1][0] = r[1];
-    J4[0][3] = -a1[0];
-    J4[1][3] = -a1[1];
-    rot90(p5, r);
-    J5[0][0] = r[0];
-    J5[1][0] = r[1];
-    J5[0][4] = -a1[0];
-    J5[1][4] = -a1[1];
-    /* velocity-product accelerations J-dot q-dot */
-    double b2[2], b3[2], b4[2], b5[2];
-    for (int k = 0; k < 2; k++) {
-        b2[k] = -w1 * w1 * L1 * u1[k] - w2 * w2 * p->neck_com_m * u2[k];
-        b3[k] = -w1 * w1 * L1 * u1[k] - w2 * w2 * L2 * u2[k] - w3 * w3 * p->head_com_m * u3[k];
-        b4[k] = -lcs * w1 * w1 * u1[k] + 2.0 * v[4] * w1 * u1[k] + q[4] * w1 * w1 * a1[k];
-        b5[k] = -lcs * w1 * w1 * u1[k] + 2.0 * v[5] * w1 * u1[k] + q[5] * w1 * w1 * a1[k];
-    }
-    double fg2[2] = {0.0, -p->neck_mass_kg * g};
-    double fg3[2] = {0.0, -p->head_mass_kg * g};
-    double fg4[2] = {0.0, -p->sternum_mass_kg * g};
-    double fg5[2] = {0.0, -p->node_mass_kg * g};
-
-    /* contact (eq. 7-8): spheres at p_i (on the site's link) and p_e */
-    const ig_collision_site *st = &p->site[c->site];
-    double pi_[2], Ji[2][NH];
-    memset(Ji, 0, sizeof Ji);
-    switch (c->site) {
-    case IG_REGION_FRONTAL:
-    case IG_REGION_NASAL:
-        pi_[0] = oc[0] + st->lever_m * c3;
-        pi_[1] = oc[1] + st->lever_m * s3;
-        rot90(pi_, r);
-        Ji[0][0] = r[0];
-        Ji[1][0] = r[1];
-        Ji[0][1] = -(pi_[1] - c7[1]);
-        Ji[1][1] = pi_[0] - c7[0];
-        Ji[0][2] = -st->lever_m * s3;
-        Ji[1][2] = st->lever_m * c3;
-        break;
-    case IG_REGION_LARYNX: /* eq. 11 */
-        pi_[0] = c7[0] + st->lever_m * c2;
-        pi_[1] = c7[1] + st->lever_m * s2;
-        rot90(pi_, r);
-        Ji[0][0] = r[0];
-        Ji[1][0] = r[1];
-        Ji[0][1] = -st->lever_m * s2;
-        Ji[1][1] = st->lever_m * c2;
-        break;
-    default: /* chest, eq. 12: the sternum itself */
-        pi_[0] = p4[0];
-        pi_[1] = p4[1];
-        memcpy(Ji, J4, sizeof Ji);
-        break;
-    }
-    double pe[2] = {c->pe0[0] + (q[0] - X_TOUCH_M), c->pe0[1]};
-    double dvec[2] = {pi_[0] - pe[0], pi_[1] - pe[1]};
-    double dist = sqrt(dvec[0] * dvec[0] + dvec[1] * dvec[1]);
-    double delta = st->radius_sum_m - dist;
-    double nx = (dist > 0.0) ? dvec[0] / dist : c->n0[0];
-    double ny = (dist > 0.0) ? dvec[1] / dist : c->n0[1];
-    if (c->clamped && ((dvec[0] * c->n0[0] + dvec[1] * c->n0[1]) < 0.0)) {
-        /* Body fixed and the robot sphere's centre past the body sphere's
-         * (penetration beyond R_e + R_i, only at extreme inputs): keep eq. 7
-         * monotone (delta grows on, force along the initial normal), never
-         * let the force fall because the spheres overlap "through" each
-         * other. (A free body can legitimately slide away under the robot.) */
-        delta = st->radius_sum_m + dist;
-        nx = c->n0[0];
-        ny = c->n0[1];
-    }
-    double fc = (delta > 0.0) ? st->stiffness_N_m * delta : 0.0;
-    double fvec[2] = {fc * nx, fc * ny};
-    double fz[2] = {0.0, 0.0};
-    if (c->site == IG_REGION_CHEST) {
-        double f4[2] = {fg4[0] + fvec[0], fg4[1] + fvec[1]};
-        add_point(M, Q, p->sternum_mass_kg, J4, b4, f4);
-    } else {
-        add_point(M, Q, p->sternum_mass_kg, J4, b4, fg4);
-        add_point(M, Q, 0.0, Ji, fz, fvec); /* J_i' F (eq. 9b, 11) */
-    }
-    add_point(M, Q, p->neck_mass_kg, J2, b2, fg2);
-    add_point(M, Q, p->head_mass_kg, J3, b3, fg3);
-    add_point(M, Q, p->node_mass_kg, J5, b5, fg5);
-
-    /* joint springs and dampers (eq. 4), hip */
+    /* joint springs and dampers (eq. 4) and the hip, relative joints:
+     * action on the distal link, reaction on the proximal one */
     double m_c7 = neck_k(p, q[2], v[2]) * q[2] + neck_c(p, q[2], v[2]) * v[2];
     double m_oc = neck_k(p, q[3], v[3]) * q[3] + neck_c(p, q[3], v[3]) * v[3];
-    Q[1] -= m_c7;
-    Q[2] -= m_oc;
-    Q[0] -= p->hip_k_Nm_rad * (q[1] - 0.5 * IG_PI_LOCAL) + p->hip_c_Nms_rad * v[1];
-    /* chest (eq. 5): Voigt (k_r, c_b) sternum-torso; Maxwell: sternum --c_ve-- node --k_ve-- torso */
-    double cb = (v[4] >= 0.0) ? p->chest_cb_compress_Ns_m : p->chest_cb_recover_Ns_m;
-    double f_voigt = chest_kr_force(p, q[4]) + cb * v[4];
-    double f_damp = p->chest_cve_Ns_m * (v[4] - v[5]);
-    Q[3] -= f_voigt + f_damp;
-    Q[4] += f_damp - p->chest_kve_N_m * q[5];
+    double m_hip = p->hip_k_Nm_rad * (q[1] - 0.5 * IG_PI_LOCAL) + p->hip_c_Nms_rad * v[1];
+    Q1 += m_c7 - m_hip;
+    Q2 += m_oc - m_c7;
+    Q3 -= m_oc;
 
-    /* Head and neck impacts do not load the chest: its two DOFs are held at
-     * rest (their masses still ride on the torso), which saves a third of
-     * the solve; the coupling through the torso's rotation is second order. */
-    bool chest_site = (c->site == IG_REGION_CHEST);
-    bool lock[NH] = {false, false, false, !chest_site, !chest_site};
-    solve_spd(M, Q, lock);
-
-    double f_drive = 0.0;
-    double f_robot = robot_force(c, t, q, v, &f_drive);
-    double acc_r = (f_robot - fvec[0]) / c->m_r; /* eq. 9a: f_r,ex = -F_c along x */
-
-    for (int i = 0; i < NQ; i++) {
-        dy[i] = v[i];
+    double M11 = c->m11_0;
+    double Q4 = 0.0, Q5 = 0.0;
+    if (c->chest_site) {
+        /* sternum p4 = l_cs u1 - x4 a1 and node p5 (eq. 12): their phi1
+         * rows; the contact acts on the sternum. Chest (eq. 5): Voigt
+         * (k_r, c_b) sternum-torso; Maxwell: sternum --c_ve-- node --k_ve--
+         * torso. */
+        double lcs = c->lcs;
+        pi_[0] = lcs * c1 - x4 * a1[0];
+        pi_[1] = lcs * s1 - x4 * a1[1];
+        vi[0] = lcs * w1 * a1[0] - v[4] * a1[0] + x4 * w1 * c1;
+        vi[1] = lcs * w1 * a1[1] - v[4] * a1[1] + x4 * w1 * s1;
+        contact_force(c, pi_, vi, q[0], v[0], f, obs);
+        double fa = a1[0] * f[0] + a1[1] * f[1];
+        double fu = c1 * f[0] + s1 * f[1];
+        M11 += c->m4 * x4 * x4 + c->m5 * x5 * x5;
+        Q1 += -c->g * (c->m4 * x4 + c->m5 * x5) * s1 - 2.0 * w1 * (c->m4 * x4 * v[4] + c->m5 * x5 * v[5]) +
+              lcs * fa + x4 * fu;
+        double cb = (v[4] >= 0.0) ? p->chest_cb_compress_Ns_m : p->chest_cb_recover_Ns_m;
+        double f_voigt = chest_kr_force(p, x4) + cb * v[4];
+        double f_damp = p->chest_cve_Ns_m * (v[4] - v[5]);
+        Q4 = c->m4 * (c->g * c1 + x4 * w1s) - fa - f_voigt - f_damp;
+        Q5 = c->m5 * (c->g * c1 + x5 * w1s) + f_damp - p->chest_kve_N_m * x5;
+        /* eliminate x4'' = Q4/m4 + l_cs phi1'' (and x5''): Schur complement */
+        Q1 += lcs * (Q4 + Q5);
     }
-    dy[NQ + 0] = acc_r;
-    for (int i = 0; i < NH; i++) {
-        dy[NQ + 1 + i] = Q[i];
-    }
-    if (!chest_site) {
-        dy[4] = 0.0;
-        dy[5] = 0.0;
+
+    /* M phi'' = Q, M symmetric positive definite: closed-form 3x3 solve */
+    double M12 = c->mA * ct2, M13 = c->mB * c31, M23 = c->mC * ct3;
+    double M22 = c->m22, M33 = c->m33;
+    double A00 = M22 * M33 - M23 * M23;
+    double A01 = M13 * M23 - M12 * M33;
+    double A02 = M12 * M23 - M13 * M22;
+    double A11 = M11 * M33 - M13 * M13;
+    double A12 = M12 * M13 - M11 * M23;
+    double A22 = M11 * M22 - M12 * M12;
+    double inv_det = 1.0 / (M11 * A00 + M12 * A01 + M13 * A02);
+    double p1 = (A00 * Q1 + A01 * Q2 + A02 * Q3) * inv_det;
+    double p2 = (A01 * Q1 + A11 * Q2 + A12 * Q3) * inv_det;
+    double p3 = (A02 * Q1 + A12 * Q2 + A22 * Q3) * inv_det;
+
+    double f_robot = robot_force(c, t, q[0], v[0]);
+    dy[0] = v[0];
+    dy[1] = v[1];
+    dy[2] = v[2];
+    dy[3] = v[3];
+    dy[NQ + 0] = (f_robot - f[0]) * c->inv_m_r; /* eq. 9a: f_r,ex = -F_c along x */
+    dy[NQ + 1] = p1;
+    dy[NQ + 2] = p2 - p1;
+    dy[NQ + 3] = p3 - p2;
+    if (c->chest_site) {
+        dy[4] = v[4];
+        dy[5] = v[5];
+        dy[NQ + 4] = Q4 * c->inv_m4 + c->lcs * p1;
+        dy[NQ + 5] = Q5 * c->inv_m5 + c->lcs * p1;
+    } else {
+        /* Head and neck impacts do not load the chest: its two DOFs are
+         * held at rest (their masses still ride on the torso); the coupling
+         * through the torso's rotation is second order. */
+        dy[4] = dy[5] = dy[NQ + 4] = dy[NQ + 5] = 0.0;
     }
 
     if (obs != NULL) {
-        const double *qa = Q; /* accelerations of th1..x5 */
-        obs->force_N = fc;
-        obs->drive_N = f_robot;
-        double ah[2] = {b3[0], b3[1]};
-        double ac[2];
-        for (int j = 0; j < NH; j++) {
-            ah[0] += J3[0][j] * qa[j];
-            ah[1] += J3[1][j] * qa[j];
-        }
-        double la = p->chest_accel_lever_m;
-        ac[0] = la * (qa[0] * a1[0] - w1 * w1 * u1[0]);
-        ac[1] = la * (qa[0] * a1[1] - w1 * w1 * u1[1]);
-        memcpy(obs->head_acc, ah, sizeof ah);
-        memcpy(obs->chest_acc, ac, sizeof ac);
+        /* head COM acceleration: sum_k (d p3 / d phi_k) phi_k'' - sum_k l_k w_k^2 u_k */
+        double l3 = c->l3;
+        double ah[2];
+        ah[0] = L1 * (p1 * a1[0] - w1s * c1) + L2 * (p2 * a2[0] - w2s * c2) + l3 * (p3 * a3[0] - w3s * c3);
+        ah[1] = L1 * (p1 * a1[1] - w1s * s1) + L2 * (p2 * a2[1] - w2s * s2) + l3 * (p3 * a3[1] - w3s * s3);
+        obs->head_acc[0] = ah[0];
+        obs->head_acc[1] = ah[1];
+        obs->chest_acc[0] = c->la * (p1 * a1[0] - w1s * c1);
+        obs->chest_acc[1] = c->la * (p1 * a1[1] - w1s * s1);
         /* upper-neck load: force of the neck on the head at the O.C.
          * (Newton for the head: m a = F_oc + m g + F_contact) */
-        double foc[2] = {p->head_mass_kg * ah[0] - fg3[0], p->head_mass_kg * ah[1] - fg3[1]};
-        if ((c->site == IG_REGION_FRONTAL) || (c->site == IG_REGION_NASAL)) {
-            foc[0] -= fvec[0];
-            foc[1] -= fvec[1];
+        double foc[2] = {c->m3 * ah[0], c->m3 * ah[1] + c->m3 * c->g};
+        if (c->head_site) {
+            foc[0] -= f[0];
+            foc[1] -= f[1];
         }
-        obs->neck_axial_N = foc[0] * u3[0] + foc[1] * u3[1];
+        obs->neck_axial_N = foc[0] * c3 + foc[1] * s3;
         obs->neck_shear_N = foc[0] * a3[0] + foc[1] * a3[1];
         obs->neck_moment_Nm = m_oc;
-        (void)a2;
     }
 }
 
-static void rk4_step(const sim_ctx *c, double t, double h, double y[2 * NQ], const double k1[2 * NQ])
+/* Largest value on [0, h] of the cubic Hermite interpolant of a signal
+ * with values d0, d1 and rates r0 > 0 >= r1 at the ends (a maximum lies
+ * inside): the peak between two samples, to O(h^4), where the samples
+ * alone would miss up to O(h^2) of it. Never below max(d0, d1). */
+static double hermite_peak(double d0, double r0, double d1, double r1, double h)
 {
-    double k2[2 * NQ], k3[2 * NQ], k4[2 * NQ], tmp[2 * NQ];
-    for (int i = 0; i < 2 * NQ; i++) {
-        tmp[i] = y[i] + 0.5 * h * k1[i];
+    /* p(s) = d0 + a s + b s^2 + c s^3 on s in [0, 1] */
+    double a = h * r0;
+    double b = 3.0 * (d1 - d0) - h * (2.0 * r0 + r1);
+    double c = 2.0 * (d0 - d1) + h * (r0 + r1);
+    double best = max_d(d0, d1);
+    /* p'(s) = a + 2 b s + 3 c s^2 = 0; p'(0) > 0 >= p'(1): a root in (0, 1] */
+    double disc = b * b - 3.0 * a * c;
+    double sq = sqrt((disc > 0.0) ? disc : 0.0);
+    double qq = -(b + ((b >= 0.0) ? sq : -sq));
+    double roots[2] = {-1.0, -1.0};
+    if (qq != 0.0) {
+        roots[0] = a / qq;
+        if (c != 0.0) {
+            roots[1] = qq / (3.0 * c);
+        }
     }
-    dynamics(c, t + 0.5 * h, tmp, k2, NULL);
-    for (int i = 0; i < 2 * NQ; i++) {
-        tmp[i] = y[i] + 0.5 * h * k2[i];
+    for (int i = 0; i < 2; i++) {
+        double x = roots[i];
+        if ((x > 0.0) && (x < 1.0)) {
+            best = max_d(best, d0 + x * (a + x * (b + x * c)));
+        }
     }
-    dynamics(c, t + 0.5 * h, tmp, k3, NULL);
-    for (int i = 0; i < 2 * NQ; i++) {
+    return best;
+}
+
+static void rk4_step(const sim_ctx *c, double t, double h, double y[NY], const double k1[NY])
+{
+    double k2[NY], k3[NY], k4[NY], tmp[NY];
+    double hh = 0.5 * h;
+    for (int i = 0; i < NY; i++) {
+        tmp[i] = y[i] + hh * k1[i];
+    }
+    dynamics(c, t + hh, tmp, k2, NULL);
+    for (int i = 0; i < NY; i++) {
+        tmp[i] = y[i] + hh * k2[i];
+    }
+    dynamics(c, t + hh, tmp, k3, NULL);
+    for (int i = 0; i < NY; i++) {
         tmp[i] = y[i] + h * k3[i];
     }
     dynamics(c, t + h, tmp, k4, NULL);
-    for (int i = 0; i < 2 * NQ; i++) {
-        y[i] += (h / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    double h6 = h / 6.0;
+    for (int i = 0; i < NY; i++) {
+        y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
 }
 
@@ -486,6 +486,275 @@ static ig_status check_inputs(const ig_collision_params *p, ig_region site, doub
     return ig_collision_params_validate(p);
 }
 
+/* Everything of a run that does not depend on the speed. */
+static void ctx_init(sim_ctx *c, const ig_collision_params *p, ig_region site, double mass_kg, ig_contact_case contact)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->site = site;
+    c->clamped = (contact == IG_CONTACT_CLAMPED);
+    c->chest_site = (site == IG_REGION_CHEST);
+    c->head_site = (site == IG_REGION_FRONTAL) || (site == IG_REGION_NASAL);
+    c->m_r = mass_kg;
+    c->inv_m_r = 1.0 / mass_kg;
+    double w = p->drive_bandwidth_rad_s;
+    c->kp = mass_kg * w * w;
+    c->kd = 2.0 * p->drive_damping_ratio * mass_kg * w;
+    c->x_end = X_TOUCH_M + p->approach_distance_m;
+    c->t_stop = HUGE_VAL;
+    c->brake_N = mass_kg * p->brake_decel_m_s2;
+    const ig_collision_site *s = &p->site[site];
+    c->k_c = s->stiffness_N_m;
+    c->radius_sum = s->radius_sum_m;
+    c->lever = s->lever_m;
+    c->g = p->gravity_m_s2;
+    c->L1 = p->torso_length_m;
+    c->L2 = p->neck_length_m;
+    c->l3 = p->head_com_m;
+    c->lcs = p->site[IG_REGION_CHEST].lever_m;
+    c->la = p->chest_accel_lever_m;
+    c->m3 = p->head_mass_kg;
+    c->m4 = p->sternum_mass_kg;
+    c->m5 = p->node_mass_kg;
+    c->inv_m4 = 1.0 / c->m4;
+    c->inv_m5 = 1.0 / c->m5;
+    double m2 = p->neck_mass_kg, m3 = p->head_mass_kg, l2 = p->neck_com_m;
+    double L1 = c->L1, L2 = c->L2, l3 = c->l3, lcs = c->lcs;
+    /* kinetic energy of torso (rigid about H), neck and head (COM point +
+     * rotational inertia), sternum and node (points on the torso normal) */
+    c->m11_0 = p->torso_inertia_hip_kgm2 + (m2 + m3) * L1 * L1;
+    if (!c->chest_site) {
+        c->m11_0 += (c->m4 + c->m5) * lcs * lcs;
+    }
+    c->mA = (m2 * l2 + m3 * L2) * L1;
+    c->mB = m3 * l3 * L1;
+    c->mC = m3 * L2 * l3;
+    c->m22 = p->neck_inertia_kgm2 + m2 * l2 * l2 + m3 * L2 * L2;
+    c->m33 = p->head_inertia_kgm2 + m3 * l3 * l3;
+    c->g1 = c->g * (p->torso_mass_kg * p->torso_com_m + (m2 + m3) * L1 + (c->m4 + c->m5) * lcs);
+    c->g2 = c->g * (m2 * l2 + m3 * L2);
+    c->g3 = c->g * m3 * l3;
+
+    /* contact point at the initial posture (upright, at rest) and the robot
+     * sphere centre */
+    double pi0[2] = {0.0, 0.0};
+    switch (site) {
+    case IG_REGION_FRONTAL:
+    case IG_REGION_NASAL:
+        pi0[1] = L1 + L2 + s->lever_m;
+        break;
+    case IG_REGION_LARYNX:
+        pi0[1] = L1 + s->lever_m;
+        break;
+    default:
+        pi0[1] = s->lever_m;
+        break;
+    }
+    double tilt = s->normal_tilt_deg * IG_PI_LOCAL / 180.0;
+    c->pe0[0] = pi0[0] - s->radius_sum_m * cos(tilt);
+    c->pe0[1] = pi0[1] + s->radius_sum_m * sin(tilt);
+    c->pi0[0] = pi0[0];
+    c->pi0[1] = pi0[1];
+    c->n0[0] = cos(tilt);
+    c->n0[1] = -sin(tilt);
+}
+
+/* Inverse of the chain's 3x3 mass matrix at the initial posture (upright:
+ * all cos(phi_i - phi_j) = 1, sternum and node at rest). */
+static void chain_inverse_mass_upright(const sim_ctx *c, double Mi[3][3])
+{
+    double M[3][3] = {{c->m11_0, c->mA, c->mB}, {c->mA, c->m22, c->mC}, {c->mB, c->mC, c->m33}};
+    double A00 = M[1][1] * M[2][2] - M[1][2] * M[1][2];
+    double A01 = M[0][2] * M[1][2] - M[0][1] * M[2][2];
+    double A02 = M[0][1] * M[1][2] - M[0][2] * M[1][1];
+    double A11 = M[0][0] * M[2][2] - M[0][2] * M[0][2];
+    double A12 = M[0][1] * M[0][2] - M[0][0] * M[1][2];
+    double A22 = M[0][0] * M[1][1] - M[0][1] * M[0][1];
+    double id = 1.0 / (M[0][0] * A00 + M[0][1] * A01 + M[0][2] * A02);
+    Mi[0][0] = A00 * id;
+    Mi[0][1] = Mi[1][0] = A01 * id;
+    Mi[0][2] = Mi[2][0] = A02 * id;
+    Mi[1][1] = A11 * id;
+    Mi[1][2] = Mi[2][1] = A12 * id;
+    Mi[2][2] = A22 * id;
+}
+
+/* The run's step (see STEP_OMEGA_H above). */
+static double run_step(const sim_ctx *c)
+{
+    const ig_collision_params *p = c->p;
+    double w2_u = 0.0;       /* bound on omega^2 of the lightly damped oscillators */
+    double w2_d = 0.0;       /* bound on omega^2 of the chest's heavily damped ones */
+    double rate_max = 0.0;   /* largest c / m of a first-order element */
+    if (!c->clamped) {
+        double Mi[3][3];
+        chain_inverse_mass_upright(c, Mi);
+        /* joint springs (the stiffer neck value) in phi coordinates:
+         * K = T^-T diag(k_hip, k_c7, k_oc) T^-1; trace(M^-1 K) >= max eig */
+        double kn = fmax(p->neck_k_flexion_Nm_rad, p->neck_k_extension_Nm_rad);
+        double kh = p->hip_k_Nm_rad;
+        double K[3][3] = {{kh + kn, -kn, 0.0}, {-kn, 2.0 * kn, -kn}, {0.0, -kn, kn}};
+        double cn = fmax(p->neck_c_flexion_Nms_rad, p->neck_c_extension_Nms_rad);
+        double ch = p->hip_c_Nms_rad;
+        double C[3][3] = {{ch + cn, -cn, 0.0}, {-cn, 2.0 * cn, -cn}, {0.0, -cn, cn}};
+        double trk = 0.0, trc = 0.0;
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                trk += Mi[i][j] * K[j][i];
+                trc += Mi[i][j] * C[j][i];
+            }
+        }
+        w2_u += trk;
+        rate_max = fmax(rate_max, trc);
+        if (!c->chest_site) {
+            /* contact on the head or neck: the body's inverse effective
+             * mass along the normal, n' J M^-1 J' n, with the site Jacobian
+             * at the upright posture (d p / d phi_k = l_k a_k, a_k = (-1, 0)) */
+            double J[3] = {-c->L1 * c->n0[0], -(c->head_site ? c->L2 : c->lever) * c->n0[0],
+                           c->head_site ? -c->lever * c->n0[0] : 0.0};
+            double inv_m_body = 0.0;
+            for (int i = 0; i < 3; i++) {
+                for (int j = 0; j < 3; j++) {
+                    inv_m_body += J[i] * Mi[i][j] * J[j];
+                }
+            }
+            w2_u += c->k_c * (c->inv_m_r + inv_m_body);
+        }
+    } else {
+        rate_max = fmax(rate_max, p->brake_decel_m_s2 / BRAKE_V_EPS_M_S);
+        if (!c->chest_site) {
+            w2_u += c->k_c * c->inv_m_r; /* body fixed */
+        }
+    }
+    if (c->chest_site) {
+        /* the sternum (its coupling to the torso only adds inertia) between
+         * the contact, k_r and the Maxwell node, all heavily damped by c_b
+         * and c_ve (damping ratio > 0.7) */
+        w2_d += c->k_c * c->inv_m4 + p->chest_kr_high_N_m * c->inv_m4 + p->chest_kve_N_m * c->inv_m5;
+        /* the robot's side of the contact has no damper: a light robot
+         * bounces off the sternum as off an undamped spring */
+        w2_u += c->k_c * c->inv_m_r;
+        rate_max = fmax(rate_max, fmax(p->chest_cb_compress_Ns_m, p->chest_cb_recover_Ns_m) * c->inv_m4);
+        rate_max = fmax(rate_max, p->chest_cve_Ns_m * c->inv_m5);
+    }
+    double h = p->step_s;
+    if (w2_u > 0.0) {
+        h = fmin(h, STEP_OMEGA_H / sqrt(w2_u));
+    }
+    if (w2_d > 0.0) {
+        h = fmin(h, STEP_OMEGA_DAMPED_H / sqrt(w2_d));
+    }
+    if (rate_max > 0.0) {
+        h = fmin(h, STEP_RATE_H / rate_max);
+    }
+    double k = ceil(STEP_WINDOW_S / h - 1e-9);
+    return STEP_WINDOW_S / fmax(k, 1.0);
+}
+
+ig_status ig_collision_step_s(const ig_collision_params *p_in, ig_region site, double mass_kg,
+                              ig_contact_case contact, double *step_s)
+{
+    ig_collision_params pd;
+    const ig_collision_params *p = p_in;
+    if (p == NULL) {
+        ig_collision_params_default(&pd);
+        p = &pd;
+    }
+    if (step_s == NULL) {
+        return IG_E_ARG;
+    }
+    ig_status st = check_inputs(p, site, mass_kg, 0.0, contact);
+    if (st != IG_OK) {
+        return st;
+    }
+    sim_ctx c;
+    ctx_init(&c, p, site, mass_kg, contact);
+    *step_s = run_step(&c);
+    return IG_OK;
+}
+
+/* Running maxima of the reported indices over the evaluation window. */
+typedef struct {
+    double force_N, neck_comp_N, neck_ten_N, shear_N, flexion_Nm, extension_Nm;
+    double defl_m, head_g, chest_g, vc_m_s;
+} peaks;
+
+#define N_GROWTH 9 /* indices watched for growth (the end of a run) */
+
+static void peaks_as_array(const peaks *pk, double v[N_GROWTH])
+{
+    v[0] = pk->force_N;
+    v[1] = pk->neck_comp_N;
+    v[2] = pk->neck_ten_N;
+    v[3] = pk->shear_N;
+    v[4] = pk->flexion_Nm;
+    v[5] = pk->extension_Nm;
+    v[6] = pk->defl_m;
+    v[7] = pk->head_g;
+    v[8] = pk->chest_g;
+}
+
+/* Folds one evaluation (state y, its observables) into the maxima. */
+static void peaks_add(peaks *pk, bool clamped, const double y[NY], const observables *ob)
+{
+    pk->force_N = max_d(pk->force_N, ob->force_N);
+    if (!clamped) {
+        pk->neck_comp_N = max_d(pk->neck_comp_N, ob->neck_axial_N);
+        pk->neck_ten_N = max_d(pk->neck_ten_N, -ob->neck_axial_N);
+        pk->shear_N = max_d(pk->shear_N, fabs(ob->neck_shear_N));
+        pk->flexion_Nm = max_d(pk->flexion_Nm, ob->neck_moment_Nm);
+        pk->extension_Nm = max_d(pk->extension_Nm, -ob->neck_moment_Nm);
+        pk->head_g = max_d(pk->head_g, norm2(ob->head_acc) / G0);
+        pk->chest_g = max_d(pk->chest_g, norm2(ob->chest_acc) / G0);
+    }
+    double defl = y[4];
+    double defl_rate = y[NQ + 4];
+    pk->defl_m = max_d(pk->defl_m, defl);
+    if ((defl > 0.0) && (defl_rate > 0.0)) {
+        pk->vc_m_s = max_d(pk->vc_m_s, IG_VC_SCALE_HYBRID3 * defl_rate * defl / IG_VC_DEPTH_HYBRID3_M);
+    }
+}
+
+/* Advances y from t0 to t1 (one step or part of one); if the clamped
+ * case's stop falls inside, the step is split there: drive up to it, brake
+ * from it (the sample grid stays fixed). k1 = dynamics at (t0, y). */
+static void advance(sim_ctx *c, double t0, double t1, double y[NY], const double k1[NY])
+{
+    if (!c->braking && (c->t_stop < t1)) {
+        double k1b[NY];
+        if (c->t_stop > t0) {
+            rk4_step(c, t0, c->t_stop - t0, y, k1);
+            c->braking = true;
+            dynamics(c, c->t_stop, y, k1b, NULL);
+            rk4_step(c, c->t_stop, t1 - c->t_stop, y, k1b);
+        } else {
+            c->braking = true;
+            dynamics(c, t0, y, k1b, NULL);
+            rk4_step(c, t0, t1 - t0, y, k1b);
+        }
+        return;
+    }
+    rk4_step(c, t0, t1 - t0, y, k1);
+}
+
+/* The state and observables at tau in (t_prev, t_prev + h], integrated
+ * from the last sample (state y_prev, braking state braking_prev): where
+ * the evaluation window ends between two samples. */
+static void evaluate_at(sim_ctx *c, double t_prev, const double y_prev[NY], bool braking_prev, double tau,
+                        double y_tau[NY], observables *ob)
+{
+    bool braking_now = c->braking;
+    double k[NY];
+    memcpy(y_tau, y_prev, (size_t)NY * sizeof y_tau[0]);
+    c->braking = braking_prev;
+    dynamics(c, t_prev, y_tau, k, NULL);
+    if (tau > t_prev) {
+        advance(c, t_prev, tau, y_tau, k);
+    }
+    dynamics(c, tau, y_tau, k, ob);
+    c->braking = braking_now;
+}
+
 ig_status ig_collision_simulate(const ig_collision_params *p_in, ig_region site, double mass_kg, double speed_m_s,
                                 ig_contact_case contact, ig_injury_indices *out, ig_collision_trace *trace)
 {
@@ -503,95 +772,46 @@ ig_status ig_collision_simulate(const ig_collision_params *p_in, ig_region site,
         return st;
     }
     sim_ctx c;
-    memset(&c, 0, sizeof c);
-    c.p = p;
-    c.site = site;
-    c.clamped = (contact == IG_CONTACT_CLAMPED);
-    c.m_r = mass_kg;
+    ctx_init(&c, p, site, mass_kg, contact);
     c.v_cmd = speed_m_s;
-    double w = p->drive_bandwidth_rad_s;
-    c.kp = mass_kg * w * w;
-    c.kd = 2.0 * p->drive_damping_ratio * mass_kg * w;
-    c.t_stop = INFINITY;
 
     /* Initial state: upright, at rest (static equilibrium: every COM on its
      * vertical axis), robot touching at the commanded speed. The 0.45 m
      * approach from -0.75 m is not integrated: the tracking PD holds the
      * robot exactly on its reference there, so it arrives at -0.30 m with
      * the commanded speed and zero drive force. */
-    double y[2 * NQ];
+    double y[NY];
     memset(y, 0, sizeof y);
     y[0] = X_TOUCH_M;
     y[1] = 0.5 * IG_PI_LOCAL;
     y[NQ] = speed_m_s;
-    /* contact point at the initial posture and the robot sphere centre */
-    {
-        double pi0[2];
-        const ig_collision_site *s = &p->site[site];
-        double L1 = p->torso_length_m;
-        switch (site) {
-        case IG_REGION_FRONTAL:
-        case IG_REGION_NASAL:
-            pi0[0] = 0.0;
-            pi0[1] = L1 + p->neck_length_m + s->lever_m;
-            break;
-        case IG_REGION_LARYNX:
-            pi0[0] = 0.0;
-            pi0[1] = L1 + s->lever_m;
-            break;
-        default:
-            pi0[0] = 0.0;
-            pi0[1] = s->lever_m;
-            break;
-        }
-        double tilt = s->normal_tilt_deg * IG_PI_LOCAL / 180.0;
-        c.pe0[0] = pi0[0] - s->radius_sum_m * cos(tilt);
-        c.pe0[1] = pi0[1] + s->radius_sum_m * sin(tilt);
-        c.pi0[0] = pi0[0];
-        c.pi0[1] = pi0[1];
-        c.n0[0] = cos(tilt);
-        c.n0[1] = -sin(tilt);
-    }
 
-    /* Step: the configured step, shortened so that h * omega <= 0.1 for the
-     * fastest contact mode (the contact spring against the reduced mass of
-     * the robot and the lightest body it can accelerate), and always
-     * 1e-4 s / integer so the criteria get exact 10 kHz samples. */
-    double k_site = p->site[site].stiffness_N_m;
-    double m_body = c.clamped ? 1e30 : 2.0; /* head/neck reduced mass >= 2 kg (docs/model.md) */
-    if (site == IG_REGION_CHEST) {
-        m_body = p->sternum_mass_kg;
-    }
-    double omega = sqrt(k_site * (1.0 / mass_kg + 1.0 / m_body));
-    double h = fmin(p->step_s, 0.1 / omega);
-    h = fmin(h, 0.5 * p->node_mass_kg / p->chest_cve_Ns_m); /* Maxwell node: h * c / m <= 0.5 */
-    unsigned dec = (unsigned)ceil(SAMPLE_DT_S / h - 1e-9);
-    if (dec < 1u) {
-        dec = 1u;
-    }
-    h = SAMPLE_DT_S / (double)dec;
+    double h = run_step(&c);
     size_t n_steps_max = (size_t)ceil(p->max_duration_s / h);
-    size_t n_samp_max = n_steps_max / dec + 2u;
+    size_t n_samp_max = n_steps_max + 2u;
 
-    double *head_a = malloc(n_samp_max * sizeof *head_a);
-    double *chest_a = malloc(n_samp_max * sizeof *chest_a);
-    if ((head_a == NULL) || (chest_a == NULL)) {
-        free(head_a);
-        free(chest_a);
+    /* the criteria's samples: |a_head|, |a_chest| in g, one per step */
+    double *head_a = malloc(2u * n_samp_max * sizeof *head_a);
+    if (head_a == NULL) {
         return IG_E_IO;
     }
+    double *chest_a = head_a + n_samp_max;
     size_t ns = 0;
 
-    ig_injury_indices r;
-    memset(&r, 0, sizeof r);
-    double neck_comp = -INFINITY, neck_ten = 0.0;
-    double peak_defl = 0.0, peak_head = 0.0, peak_chest = 0.0, vc = 0.0;
+    peaks pk;
+    memset(&pk, 0, sizeof pk);
+    pk.neck_comp_N = -HUGE_VAL;
+    double ref_peaks[N_GROWTH] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double t_last_growth = 0.0;
-    double ref_peaks[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double contact_duration_s = 0.0;
+    double t_window_end = HUGE_VAL; /* separation + 3 settle times */
     bool touching = true, separated = false;
-    double t = 0.0;
-    double k1[2 * NQ];
-    observables ob;
+    double t = 0.0, t_prev = 0.0;
+    double y_prev[NY];
+    bool braking_prev = false;
+    double k1[NY];
+    observables ob, ob_prev;
+    memset(&ob_prev, 0, sizeof ob_prev);
     size_t step = 0;
     if (trace != NULL) {
         trace->count = 0;
@@ -600,44 +820,41 @@ ig_status ig_collision_simulate(const ig_collision_params *p_in, ig_region site,
     unsigned tr_every = (trace != NULL && trace->sample_every > 0u) ? trace->sample_every : 1u;
     for (;;) {
         dynamics(&c, t, y, k1, &ob);
-        /* record the state at t */
-        double defl = y[4];
-        double defl_rate = y[NQ + 4];
-        double ha = norm2(ob.head_acc) / G0;
-        double ca = norm2(ob.chest_acc) / G0;
         bool in_contact = ob.force_N > 0.0;
-        r.peak_force_N = fmax(r.peak_force_N, ob.force_N);
-        if (!c.clamped) {
-            neck_comp = fmax(neck_comp, ob.neck_axial_N);
-            neck_ten = fmax(neck_ten, -ob.neck_axial_N);
-            r.neck_shear_N = fmax(r.neck_shear_N, fabs(ob.neck_shear_N));
-            r.neck_flexion_Nm = fmax(r.neck_flexion_Nm, ob.neck_moment_Nm);
-            r.neck_extension_Nm = fmax(r.neck_extension_Nm, -ob.neck_moment_Nm);
-            peak_head = fmax(peak_head, ha);
-            peak_chest = fmax(peak_chest, ca);
-        }
-        peak_defl = fmax(peak_defl, defl);
-        if ((defl > 0.0) && (defl_rate > 0.0)) {
-            vc = fmax(vc, IG_VC_SCALE_HYBRID3 * defl_rate * defl / IG_VC_DEPTH_HYBRID3_M);
-        }
-        double after[9] = {r.peak_force_N, neck_comp, neck_ten, r.neck_shear_N, r.neck_flexion_Nm,
-                           r.neck_extension_Nm, peak_defl, peak_head, peak_chest};
-        bool grew = false;
-        for (int i = 0; i < 9; i++) {
-            /* growth by more than 1 % over the values at the last growth
-             * counts (slow drift of a decayed response does not) */
-            if (after[i] > ref_peaks[i] + 1e-2 * fabs(ref_peaks[i]) + 1e-9) {
-                grew = true;
+        /* The window ends between the last sample and this one, at the
+         * robot's next touch or at t_window_end: the indices get the state
+         * there (integrated from the last sample), not this sample's (which
+         * belongs to the next impact, or lies past the window). */
+        if ((step > 0u) && ((!touching && in_contact) || (t > t_window_end))) {
+            double tau = t_window_end;
+            if (!touching && in_contact) {
+                /* penetration crosses 0: linear interpolation (O(h^2)) */
+                double tc = t_prev + h * (-ob_prev.delta_m) / (ob.delta_m - ob_prev.delta_m);
+                tau = (tc < tau) ? tc : tau;
             }
+            double y_tau[NY];
+            observables ob_tau;
+            evaluate_at(&c, t_prev, y_prev, braking_prev, tau, y_tau, &ob_tau);
+            ob_tau.force_N = 0.0; /* at (or before) the touch */
+            peaks_add(&pk, c.clamped, y_tau, &ob_tau);
+            break;
         }
-        if (grew) {
-            memcpy(ref_peaks, after, sizeof ref_peaks);
+        peaks_add(&pk, c.clamped, y, &ob);
+        /* a maximum between this sample and the last: its Hermite peak
+         * (penetration and sternum deflection are positions: their rates
+         * are known at both samples) */
+        if ((step > 0u) && (ob_prev.delta_rate_m_s > 0.0) && (ob.delta_rate_m_s <= 0.0)) {
+            double d = hermite_peak(ob_prev.delta_m, ob_prev.delta_rate_m_s, ob.delta_m, ob.delta_rate_m_s, h);
+            pk.force_N = max_d(pk.force_N, c.k_c * d);
         }
-        if ((step % dec) == 0u) {
-            head_a[ns] = c.clamped ? 0.0 : ha;
-            chest_a[ns] = c.clamped ? 0.0 : ca;
-            ns++;
+        if ((step > 0u) && (y_prev[NQ + 4] > 0.0) && (y[NQ + 4] <= 0.0)) {
+            pk.defl_m = max_d(pk.defl_m, hermite_peak(y_prev[4], y_prev[NQ + 4], y[4], y[NQ + 4], h));
         }
+        double ha = c.clamped ? 0.0 : norm2(ob.head_acc) / G0;
+        double ca = c.clamped ? 0.0 : norm2(ob.chest_acc) / G0;
+        head_a[ns] = ha;
+        chest_a[ns] = ca;
+        ns++;
         if ((trace != NULL) && ((step % tr_every) == 0u)) {
             if (trace->count < trace->capacity) {
                 ig_collision_sample *sm = &trace->samples[trace->count++];
@@ -645,9 +862,9 @@ ig_status ig_collision_simulate(const ig_collision_params *p_in, ig_region site,
                 sm->robot_pos_m = y[0];
                 sm->robot_vel_m_s = y[NQ];
                 sm->force_N = ob.force_N;
-                sm->head_acc_g = c.clamped ? 0.0 : ha;
-                sm->chest_acc_g = c.clamped ? 0.0 : ca;
-                sm->chest_deflection_mm = defl * 1e3;
+                sm->head_acc_g = ha;
+                sm->chest_acc_g = ca;
+                sm->chest_deflection_mm = y[4] * 1e3;
                 sm->neck_axial_N = c.clamped ? 0.0 : ob.neck_axial_N;
                 sm->neck_shear_N = c.clamped ? 0.0 : ob.neck_shear_N;
                 sm->neck_moment_Nm = c.clamped ? 0.0 : ob.neck_moment_Nm;
@@ -655,60 +872,91 @@ ig_status ig_collision_simulate(const ig_collision_params *p_in, ig_region site,
                 trace->truncated = true;
             }
         }
-        /* contact bookkeeping and the end of the run */
+        /* growth of any index by more than 1 % over its value at the last
+         * growth (slow drift of a decayed response does not count) */
+        double now[N_GROWTH];
+        peaks_as_array(&pk, now);
+        bool grew = false;
+        for (int i = 0; i < N_GROWTH; i++) {
+            if (now[i] > ref_peaks[i] + 1e-2 * fabs(ref_peaks[i]) + 1e-9) {
+                grew = true;
+            }
+        }
+        if (grew) {
+            memcpy(ref_peaks, now, sizeof ref_peaks);
+            t_last_growth = t;
+        }
+        /* contact bookkeeping */
         if (touching && !in_contact && (t > 0.0)) {
             touching = false;
             separated = true;
-            r.contact_duration_s = t;
-        } else if (!touching && in_contact) {
-            break; /* the robot touches again: the primary impact is over */
+            /* separation between the samples: linear interpolation */
+            double den = ob_prev.delta_m - ob.delta_m;
+            contact_duration_s = (den > 0.0) ? (t_prev + h * ob_prev.delta_m / den) : t;
+            /* The free response belongs to the primary impact for at most
+             * 3 settle times after separation; later growth is the whole
+             * body's slow sway on its hip, not the impact. */
+            t_window_end = contact_duration_s + 3.0 * p->settle_time_s;
+            /* the loads peak where the contact force vanishes (a kink in
+             * every signal): the state there, not only the samples around */
+            double y_tau[NY];
+            observables ob_tau;
+            evaluate_at(&c, t_prev, y_prev, braking_prev, contact_duration_s, y_tau, &ob_tau);
+            ob_tau.force_N = 0.0;
+            peaks_add(&pk, c.clamped, y_tau, &ob_tau);
         }
         if (c.clamped && !isfinite(c.t_stop) && (ob.force_N > p->detect_force_N)) {
-            c.t_stop = t + p->detect_delay_s;
+            /* the threshold crossing, linearly interpolated between samples
+             * (previous force <= threshold < force), plus the delay */
+            double t_cross = t;
+            if (step > 0u) {
+                t_cross = t - h * (ob.force_N - p->detect_force_N) / (ob.force_N - ob_prev.force_N);
+            }
+            c.t_stop = t_cross + p->detect_delay_s;
         }
         /* End of the run: the contact is over (or, clamped, the robot is
          * held at rest by its brake) and no reported index has grown for
          * settle_time_s: the response has decayed below its peaks. */
-        if (grew) {
-            t_last_growth = t;
-        }
-        bool at_rest = c.clamped && (t >= c.t_stop) && (fabs(y[NQ]) <= BRAKE_V_EPS_M_S);
+        bool at_rest = c.clamped && c.braking && (fabs(y[NQ]) <= BRAKE_V_EPS_M_S);
         if ((separated || at_rest) && ((t - t_last_growth) >= p->settle_time_s)) {
-            break;
-        }
-        /* The free response belongs to the primary impact for at most
-         * 3 settle times after separation; later growth is the whole body's
-         * slow sway on its hip, not the impact. */
-        if (separated && ((t - r.contact_duration_s) >= 3.0 * p->settle_time_s)) {
             break;
         }
         if ((step >= n_steps_max) || ((ns + 1u) >= n_samp_max)) {
             break;
         }
-        rk4_step(&c, t, h, y, k1);
+        memcpy(y_prev, y, sizeof y);
+        ob_prev = ob;
+        braking_prev = c.braking;
+        t_prev = t;
+        double t_next = (double)(step + 1u) * h;
+        advance(&c, t, t_next, y, k1);
         step++;
-        t = (double)step * h;
+        t = t_next;
     }
 
-    if (touching) {
-        r.contact_duration_s = t; /* still touching at the end (clamped: held by the brake) */
-    }
-    r.neck_compression_N = c.clamped ? 0.0 : fmax(neck_comp, 0.0);
-    r.neck_tension_N = c.clamped ? 0.0 : neck_ten;
-    r.neck_moment_Nm = fmax(r.neck_flexion_Nm, r.neck_extension_Nm);
-    r.chest_deflection_mm = (site == IG_REGION_CHEST) ? peak_defl * 1e3 : 0.0;
-    r.vc_m_s = (site == IG_REGION_CHEST) ? vc : 0.0;
+    ig_injury_indices r;
+    memset(&r, 0, sizeof r);
+    r.peak_force_N = pk.force_N;
+    r.contact_duration_s = touching ? t : contact_duration_s; /* still touching at the end (clamped: braked) */
+    r.neck_compression_N = c.clamped ? 0.0 : max_d(pk.neck_comp_N, 0.0);
+    r.neck_tension_N = c.clamped ? 0.0 : pk.neck_ten_N;
+    r.neck_shear_N = pk.shear_N;
+    r.neck_flexion_Nm = pk.flexion_Nm;
+    r.neck_extension_Nm = pk.extension_Nm;
+    r.neck_moment_Nm = max_d(pk.flexion_Nm, pk.extension_Nm);
+    r.chest_deflection_mm = (site == IG_REGION_CHEST) ? pk.defl_m * 1e3 : 0.0;
+    r.vc_m_s = (site == IG_REGION_CHEST) ? pk.vc_m_s : 0.0;
     ig_status s1 = IG_OK, s2 = IG_OK, s3 = IG_OK, s4 = IG_OK;
     if (!c.clamped && (ns > 1u)) {
-        s1 = ig_injury_hic(head_a, ns, SAMPLE_DT_S, 0.036, &r.hic36, NULL, NULL);
-        s2 = ig_injury_a3ms(head_a, ns, SAMPLE_DT_S, 0.003, &r.a3ms_head_g);
+        s1 = ig_injury_hic(head_a, ns, h, 0.036, &r.hic36, NULL, NULL);
+        s2 = ig_injury_a3ms(head_a, ns, h, STEP_WINDOW_S, &r.a3ms_head_g);
         s3 = ig_injury_peak(head_a, ns, &r.a_max_head_g);
+        r.a_max_head_g = max_d(r.a_max_head_g, pk.head_g); /* with the window's end point */
         if (site == IG_REGION_CHEST) {
-            s4 = ig_injury_a3ms(chest_a, ns, SAMPLE_DT_S, 0.003, &r.a3ms_chest_g);
+            s4 = ig_injury_a3ms(chest_a, ns, h, STEP_WINDOW_S, &r.a3ms_chest_g);
         }
     }
     free(head_a);
-    free(chest_a);
     if ((s1 != IG_OK) || (s2 != IG_OK) || (s3 != IG_OK) || (s4 != IG_OK)) {
         return IG_E_IO;
     }

@@ -4,7 +4,9 @@
  *
  * Host only, double precision, re-entrant (no global state: every run
  * works on the caller's parameters and its own stack), deterministic
- * (fixed-step RK4, same inputs -> bit-identical outputs).
+ * (fixed-step RK4, same inputs -> bit-identical outputs). The step is fixed
+ * for a run and chosen before it from the stiffest active element of that
+ * case (ig_collision_step_s; docs/model.md, "Integrator").
  *
  * The model (paper Sec. 3.1-3.2, 4.1; details and every assumption with its
  * sensitivity in docs/model.md):
@@ -35,7 +37,7 @@
 
 /* Model version, printed in generated tables and by ig-sim. Bump when a
  * default parameter or the equations change. */
-#define IG_COLLISION_MODEL_VERSION "psh-6dof-1.0"
+#define IG_COLLISION_MODEL_VERSION "psh-6dof-1.1"
 
 /* Limits on the inputs of ig_collision_simulate (the contract): */
 #define IG_COLLISION_MASS_MIN_KG 0.05    /* below: not a robot */
@@ -98,7 +100,9 @@ typedef struct {
     double detect_delay_s;         /* ... plus this delay; then drive off and brake on (stop cat. 0) */
     double brake_decel_m_s2;       /* brake: Coulomb force m * this, opposing the robot's motion */
     /* integration and evaluation */
-    double step_s;                 /* fixed RK4 step */
+    double step_s;                 /* largest fixed RK4 step, (0, 1e-3] s: a run uses the largest step
+                                    * <= this that resolves its stiffest active element and divides
+                                    * 3 ms (ig_collision_step_s); halving it halves that step */
     double max_duration_s;         /* hard cap on simulated time after first contact */
     double settle_time_s;          /* after separation, keep simulating at least this long ... */
     double settle_rel;             /* ... and until neck moment and chest deflection fall below this
@@ -109,14 +113,20 @@ typedef struct {
 void ig_collision_params_default(ig_collision_params *p);
 
 /* Checks p: every value finite, masses/lengths/stiffnesses > 0, damping >= 0,
- * step small enough for the stiffest contact. IG_E_NONFINITE / IG_E_RANGE. */
+ * step_s <= 1e-3 s. IG_E_NONFINITE / IG_E_RANGE. */
 ig_status ig_collision_params_validate(const ig_collision_params *p);
 
 /* Injury indices of one collision, evaluated over the primary impact
  * (first touch to separation, plus the free response until it decays or the
  * robot touches again). Forces in N (magnitudes), moments in Nm, deflection
  * in mm, accelerations in g. Indices a case cannot produce are 0 (e.g. neck
- * loads of a clamped human, chest indices of a head impact). */
+ * loads of a clamped human, chest indices of a head impact).
+ * Peaks are taken over the samples (one per step), the window's end points
+ * (separation, the next touch, the end of the free response: integrated to
+ * the exact instant) and, for the contact force and the deflection, the
+ * cubic Hermite peak between two samples (their rates are known), so they
+ * do not depend on where the samples fall. HIC and the a3ms are computed on
+ * the samples (step = 3 ms / k). */
 typedef struct {
     double peak_force_N;        /* max contact force (eq. 7) */
     double hic36;               /* eq. 1, window <= 36 ms */
@@ -149,8 +159,9 @@ typedef struct {
 } ig_collision_sample;
 
 /* Caller-owned trace buffer: samples[capacity], filled every
- * sample_every-th step (0 or 1: every step). count is set by the run;
- * truncated is true if more samples were produced than fit. */
+ * sample_every-th step (0 or 1: every step; the step is the run's,
+ * ig_collision_step_s). count is set by the run; truncated is true if more
+ * samples were produced than fit. */
 typedef struct {
     ig_collision_sample *samples;
     size_t capacity;
@@ -168,10 +179,19 @@ typedef struct {
  * IG_E_RANGE (mass <= 0 or out of range, speed < 0 or > 10 m/s), the
  * params' own error, or IG_OK with *out filled. Nothing is simulated
  * unless every input is valid. speed 0 gives all-zero contact indices
- * (neck compression keeps the head's weight). Cost: a few thousand RK4 steps,
- * well under 2 ms (make bench). */
+ * (neck compression keeps the head's weight). Cost: a few hundred RK4 steps
+ * (about 0.1-0.4 ms on the project's 2-core machine, make bench). */
 ig_status ig_collision_simulate(const ig_collision_params *p, ig_region site, double mass_kg, double speed_m_s,
                                 ig_contact_case contact, ig_injury_indices *out, ig_collision_trace *trace_or_NULL);
+
+/* The fixed step (s) ig_collision_simulate uses for this case (it does not
+ * depend on the speed): the largest step <= p->step_s that divides 3 ms and
+ * keeps h * omega <= 0.08 for the contact and joint springs, <= 0.3 for the
+ * chest's heavily damped ones, and h * c / m <= 1 for the first-order
+ * elements (docs/model.md, "Integrator"). Needs what ig_collision_simulate
+ * needs (p NULL: the defaults); errors as it, IG_E_ARG for NULL step_s. */
+ig_status ig_collision_step_s(const ig_collision_params *p, ig_region site, double mass_kg, ig_contact_case contact,
+                              double *step_s);
 
 /* Largest speed (m/s) known to keep the peak contact force <= force_limit_N
  * and, for the chest, the deflection <= deflection_limit_mm (pass <= 0 to

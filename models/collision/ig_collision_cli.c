@@ -116,6 +116,11 @@ bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision
                  IG_COLLISION_SPEED_MAX_M_S);
         return false;
     }
+    if ((o->trace_path != NULL) && (o->svg_path != NULL) && (strcmp(o->trace_path, o->svg_path) == 0)) {
+        snprintf(err, err_len, "ig-sim %s: --svg: '%s' is also the --trace file (two different files expected)", cmd,
+                 o->svg_path);
+        return false;
+    }
     return true;
 }
 
@@ -151,12 +156,30 @@ const char *ig_collision_force_mark(ig_region site, double force_N)
     return (force_N <= hi) ? "band" : "critical";
 }
 
-bool ig_collision_write_trace_csv(const char *path, const ig_collision_trace *tr)
+const char *ig_collision_cc_mark(double cc_mm)
+{
+    if (!(cc_mm < IG_COLLISION_CC_MEDIUM_INJURY_MM)) { /* also NaN */
+        return "critical";
+    }
+    return (cc_mm < IG_TOL_CHEST_DEFLECTION_MM) ? "ok" : "band";
+}
+
+const char *ig_collision_mark_symbol(const char *mark)
+{
+    return (mark[0] == 'o') ? "ok" : ((mark[0] == 'b') ? "~ " : "x ");
+}
+
+FILE *ig_collision_cli_open_output(const char *cmd, const char *arg, const char *path, char *err, size_t err_len)
 {
     FILE *f = fopen(path, "w");
     if (f == NULL) {
-        return false;
+        snprintf(err, err_len, "ig-sim %s: %s: cannot write '%s' (%s)", cmd, arg, path, strerror(errno));
     }
+    return f;
+}
+
+bool ig_collision_write_trace_csv(FILE *f, const ig_collision_trace *tr)
+{
     fprintf(f, "t_s,robot_pos_m,robot_vel_m_s,force_N,head_acc_g,chest_acc_g,chest_deflection_mm,"
                "neck_axial_N,neck_shear_N,neck_moment_Nm\n");
     for (size_t i = 0; i < tr->count; i++) {
@@ -165,7 +188,7 @@ bool ig_collision_write_trace_csv(const char *path, const ig_collision_trace *tr
                 s->force_N, s->head_acc_g, s->chest_acc_g, s->chest_deflection_mm, s->neck_axial_N, s->neck_shear_N,
                 s->neck_moment_Nm);
     }
-    return fclose(f) == 0;
+    return ferror(f) == 0;
 }
 
 /* One panel: polylines of up to two series over time. */
@@ -211,12 +234,8 @@ static void svg_panel(FILE *f, const ig_collision_trace *tr, double y0, double h
     }
 }
 
-bool ig_collision_write_trace_svg(const char *path, const ig_collision_trace *tr, const char *title)
+bool ig_collision_write_trace_svg(FILE *f, const ig_collision_trace *tr, const char *title)
 {
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        return false;
-    }
     fprintf(f, "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='660' "
                "height='520' font-family='sans-serif'>\n<rect width='660' height='520' fill='white'/>\n");
     fprintf(f, "<text x='330' y='20' font-size='14' text-anchor='middle'>");
@@ -233,7 +252,7 @@ bool ig_collision_write_trace_svg(const char *path, const ig_collision_trace *tr
     svg_panel(f, tr, 40.0, 200.0, "contact force (N)", 0);
     svg_panel(f, tr, 290.0, 200.0, "acceleration (g)", 1);
     fprintf(f, "<text x='350' y='515' font-size='11' text-anchor='middle'>time from first contact</text>\n</svg>\n");
-    return fclose(f) == 0;
+    return ferror(f) == 0;
 }
 
 ig_status ig_collision_max_safe_mass(const ig_collision_params *p, ig_region site, ig_contact_case c,

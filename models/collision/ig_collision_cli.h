@@ -33,8 +33,9 @@ bool ig_collision_cli_number(const char *s, double lo, double hi, double *out);
 /* Parses the options of `collide` (table_mode false) or `table` (true:
  * --speed, --constrained, --trace, --svg not accepted, --mass defaults to
  * 67 kg, the KR6 of the paper Sec. 4.1). argv[0] is the subcommand name.
- * Returns true on success; else writes one line (no newline) naming the
- * argument and its accepted range into err. */
+ * --trace and --svg must name two different files. Returns true on
+ * success; else writes one line (no newline) naming the argument and its
+ * accepted range into err. */
 bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision_cli_opts *o, char *err,
                             size_t err_len);
 
@@ -42,10 +43,34 @@ bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision
  * mark), "band" (in the tolerance band, "~"), "critical" ("x"). */
 const char *ig_collision_force_mark(ig_region site, double force_N);
 
+/* Chest compression above which the paper speaks of medium injury (paper
+ * Sec. 4.3.3: "the compression criterion exceeds 31 mm, which represents
+ * medium injury"). The tolerance itself, 22 mm, is IG_TOL_CHEST_DEFLECTION_MM
+ * (Sec. 2.3: "the thoracic deflection should be less than 22 mm"). */
+#define IG_COLLISION_CC_MEDIUM_INJURY_MM 31.0
+
+/* Mark of a chest compression (CC, mm), the metric the paper names for a
+ * conservative chest analysis (Sec. 4.3.3): "ok" below 22 mm (Sec. 2.3,
+ * strictly less), "critical" from 31 mm on (Sec. 4.3.3; 31 mm itself is
+ * counted critical: the boundary goes to the worse mark), "band" between.
+ * A non-finite value is "critical". */
+const char *ig_collision_cc_mark(double cc_mm);
+
+/* The symbol of a mark in the text tables: "ok", "~ " (band), "x "
+ * (critical). */
+const char *ig_collision_mark_symbol(const char *mark);
+
+/* Opens path for writing (creating or truncating it) for the option arg
+ * ("--trace", "--svg") of subcommand cmd, before any work is done, so an
+ * unwritable path is refused up front. NULL with one line "ig-sim CMD: ARG:
+ * cannot write 'PATH' (reason)" in err on failure. */
+FILE *ig_collision_cli_open_output(const char *cmd, const char *arg, const char *path, char *err, size_t err_len);
+
 /* Writes the trace as CSV / as an SVG figure (force and accelerations
- * over time, like the paper's Fig. 6 and 9). false on I/O error. */
-bool ig_collision_write_trace_csv(const char *path, const ig_collision_trace *tr);
-bool ig_collision_write_trace_svg(const char *path, const ig_collision_trace *tr, const char *title);
+ * over time, like the paper's Fig. 6 and 9) into the open stream f (not
+ * closed). false if f has a write error afterwards. */
+bool ig_collision_write_trace_csv(FILE *f, const ig_collision_trace *tr);
+bool ig_collision_write_trace_svg(FILE *f, const ig_collision_trace *tr, const char *title);
 
 /* Largest reflected mass (kg) whose peak force at speed_m_s stays within
  * force_limit_N (and, for the chest, deflection_limit_mm if > 0), by

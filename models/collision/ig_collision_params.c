@@ -75,8 +75,13 @@ void ig_collision_params_default(ig_collision_params *p)
     p->detect_force_N = 10.0;
     p->detect_delay_s = 0.015;
     p->brake_decel_m_s2 = 5.0;
-    /* integration and evaluation [A] */
-    p->step_s = 1e-4;
+    /* integration and evaluation [A]. step_s is only the upper bound of the
+     * fixed step: each run takes the largest step that resolves its stiffest
+     * active element (models/collision/ig_collision.c, STEP_OMEGA_H). 0.5 ms
+     * keeps at least 6 samples in the 3 ms a3ms window; at the defaults it
+     * does not bind (the largest run step is 0.43 ms, free larynx;
+     * docs/model.md, "Integrator"). */
+    p->step_s = 5e-4;
     p->max_duration_s = 0.40;
     p->settle_time_s = 0.030;
     p->settle_rel = 0.10;
@@ -134,8 +139,8 @@ ig_status ig_collision_params_validate(const ig_collision_params *p)
             return IG_E_RANGE;
         }
     }
-    /* fixed step: at most 1e-4 s (the sampling of the criteria) */
-    if ((p->step_s > 1e-4) || (p->settle_rel >= 1.0) || (p->max_duration_s > 5.0)) {
+    /* step bound: at most 1 ms (at least 3 samples per a3ms window) */
+    if ((p->step_s > 1e-3) || (p->settle_rel >= 1.0) || (p->max_duration_s > 5.0)) {
         return IG_E_RANGE;
     }
     return IG_OK;

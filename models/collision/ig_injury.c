@@ -126,20 +126,24 @@ ig_status ig_injury_hic(const double *a_g, size_t n, double dt_s, double window_
         double t = (double)k * dt_s;
         inv_t3[k] = 1.0 / (t * t * t);
     }
-    /* Exact pruning: on a row starting at i every window has T <= w dt and
-     * mean <= the largest |a| in [i, i + w], so HIC <= w dt amax^2.5, i.e.
-     * I^5/T^3 <= (w dt)^2 amax^5. Rows whose bound cannot beat the best so
-     * far are skipped; this changes nothing in the result. amax per row
-     * comes from a sliding-window maximum (monotone deque, O(n)). */
+    /* Exact pruning: on the row of windows starting at sample i, with
+     * T = (j - i) dt <= w dt, integral I <= I_w (the integral over the
+     * longest window: |a| >= 0) and mean I / T <= amax (the largest |a| in
+     * [i, i + w]), I^5 / T^3 = (I / T)^3 I^2 <= amax^3 I_w^2. A row whose
+     * bound cannot beat the best so far is skipped; that changes nothing in
+     * the result. The row with the largest bound is searched first, so the
+     * best is good early. amax per row comes from a sliding-window maximum
+     * (monotone deque, O(n)). */
     size_t *dq = malloc(n * sizeof *dq);
-    double *rowmax = malloc(n * sizeof *rowmax);
-    if ((dq == NULL) || (rowmax == NULL)) {
+    double *bound = malloc(n * sizeof *bound);
+    if ((dq == NULL) || (bound == NULL)) {
         free(dq);
-        free(rowmax);
+        free(bound);
         free(inv_t3);
         free(s);
         return IG_E_IO;
     }
+    size_t i_first = 0;
     {
         size_t head = 0;
         size_t tail = 0;
@@ -156,17 +160,23 @@ ig_status ig_injury_hic(const double *a_g, size_t n, double dt_s, double window_
             while (dq[head] < i) {
                 head++;
             }
-            rowmax[i] = fabs(a_g[dq[head]]);
+            double am = fabs(a_g[dq[head]]);
+            double iw = s[last] - s[i];
+            /* (1 + 1e-12): no rounding can make a window beat its row's bound) */
+            bound[i] = am * am * am * iw * iw * (1.0 + 1e-12);
+            if (bound[i] > bound[i_first]) {
+                i_first = i;
+            }
         }
     }
-    double wdt2 = ((double)w * dt_s) * ((double)w * dt_s);
     double best = 0.0;
     size_t b1 = 0;
     size_t b2 = 0;
-    for (size_t i = 0; (i + 1u) < n; i++) {
-        double am = rowmax[i];
-        double am2 = am * am;
-        if ((wdt2 * am2 * am2 * am) <= best) {
+    for (size_t k = 0; k <= n; k++) {
+        /* k = 0: the most promising row; then every row in order (the first
+         * one again is harmless: it cannot beat itself) */
+        size_t i = (k == 0u) ? i_first : (k - 1u);
+        if (((i + 1u) >= n) || (bound[i] <= best)) {
             continue;
         }
         size_t jmax = ((n - 1u - i) < w) ? (n - 1u) : (i + w);
@@ -183,7 +193,7 @@ ig_status ig_injury_hic(const double *a_g, size_t n, double dt_s, double window_
         }
     }
     free(dq);
-    free(rowmax);
+    free(bound);
     free(inv_t3);
     free(s);
     *hic = sqrt(best);

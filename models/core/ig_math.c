@@ -60,25 +60,25 @@ double ig_sqrt_soft_d(double x)
     v.d = x;
     uint64_t u = v.u;
     uint32_t biased = (uint32_t)((u >> 52) & 0x7FFu);
-    uint64_t m = u & 0x000FFFFFFFFFFFFFull;
+    uint64_t m = u & 0x000FFFFFFFFFFFFFULL;
     if ((biased == 0x7FFu) || (x == 0.0)) {
         return x; /* NaN, +inf, -inf handled below, +-0 */
     }
     if ((u >> 63) != 0u) {
-        v.u = 0x7FF8000000000000ull; /* sqrt of a negative number: NaN */
+        v.u = 0x7FF8000000000000ULL; /* sqrt of a negative number: NaN */
         return v.d;
     }
     int32_t e;
     if (biased == 0u) {
         /* subnormal: normalise so bit 52 is set */
         e = -1022;
-        for (uint32_t i = 0u; (i < 52u) && ((m & (1ull << 52)) == 0u); i++) {
+        for (uint32_t i = 0u; (i < 52u) && ((m & (1ULL << 52)) == 0u); i++) {
             m <<= 1;
             e--;
         }
     } else {
         e = (int32_t)biased - 1023;
-        m |= 1ull << 52;
+        m |= 1ULL << 52;
     }
     /* x = m * 2^(e - 52); make e even so the root's exponent is e / 2 */
     if ((e & 1) != 0) {
@@ -105,11 +105,11 @@ double ig_sqrt_soft_d(double x)
         root++;
     }
     int32_t re = e / 2;
-    if (root == (1ull << 53)) {
+    if (root == (1ULL << 53)) {
         root >>= 1;
         re++;
     }
-    v.u = ((uint64_t)(uint32_t)(re + 1023) << 52) | (root & 0x000FFFFFFFFFFFFFull);
+    v.u = ((uint64_t)(uint32_t)(re + 1023) << 52) | (root & 0x000FFFFFFFFFFFFFULL);
     return v.d;
 }
 #endif

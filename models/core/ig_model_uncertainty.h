@@ -10,10 +10,10 @@
  *     only Table III 2.0 m/s, 3.43 / 3.34 = 1.027).
  *  2. Our model against the paper's simulation (Tables III, V, VII, X,
  *     force cells): where the paper's force exceeds ours, the worst ratio
- *     is the unconstrained frontal bone, 2.51 / 2.278 = 1.102 (Table VII,
+ *     is the unconstrained frontal bone, 2.51 / 2.279 = 1.101 (Table VII,
  *     1.5 m/s); every chest force cell is within 1.05 of ours or above it.
- *  Worst case of both, taken together regardless of site: 1.467 * 1.102 =
- *  1.617, rounded up to 1.65. It is an empirical spread from 12 crash tests,
+ *  Worst case of both, taken together regardless of site: 1.467 * 1.101 =
+ *  1.616, rounded up to 1.65. It is an empirical spread from 12 crash tests,
  *  not a statistical bound. */
 #ifndef IG_MODEL_UNCERTAINTY_H
 #define IG_MODEL_UNCERTAINTY_H

@@ -5,19 +5,35 @@
  *  - init (double): every link frame is re-oriented so that its joint axis
  *    is local z (A_i with A_i e_z = axis_i); the fixed joint transforms,
  *    centres of mass, inertias and point offsets are re-expressed once, so
- *    a cycle does one 3x3 product and one rotation about z per joint.
+ *    a cycle does one 3x3 product and one rotation about z per joint. A
+ *    fixed rotation within 1e-14 of a signed permutation (rpy angles that
+ *    are multiples of pi/2: every shipped arm) is stored exactly as one and
+ *    applied by re-indexing instead of the product (the same values; tested
+ *    in tests/unit/test_rbd_perm_path.c); each link's inertia about its
+ *    joint origin and its first moment are precomputed.
+ *  - one sincos per joint per cycle, used by the kinematics and the CRBA.
  *  - mass matrix: composite rigid body algorithm for a serial chain
  *    (Featherstone, "Rigid Body Dynamics Algorithms", 2008, ch. 6: CRBA,
- *    M_ij = S_i^T I^c_j S_j for i <= j) written in base-frame vectors. The
- *    composite of links j..n-1 is kept about joint j's origin o_j (mass,
- *    first moment, rotational inertia), so the diagonal entries - the small
- *    wrist inertias - are not differences of large numbers; that keeps the
- *    float version accurate. Reflected rotor inertias J_rotor N^2 are added
+ *    M_ij = S_i^T I^c_j S_j for i <= j). The composite of links j..n-1 is
+ *    built backwards in the link frames (turned from frame j+1 into frame j
+ *    by a rotation about z and the fixed rotation: a few products, no 3x3
+ *    rotation of an inertia per link into the base frame), kept about joint
+ *    j's origin o_j (mass, first moment, rotational inertia), so the
+ *    diagonal entries - the small wrist inertias - are not differences of
+ *    large numbers; that keeps the float version accurate. Its momentum
+ *    column goes to the base frame once per joint for the off-diagonal
+ *    entries. Reflected rotor inertias J_rotor N^2 are added
  *    to the diagonal (the usual simplified drive model, gyroscopic coupling
  *    of the rotors neglected: Spong 1987, "Modeling and control of elastic
  *    joint robots").
- *  - Lambda_v^-1 = J M^-1 J^T = Y^T Y with Y = L^-1 J^T (M = L L^T), which is
- *    positive semi-definite by construction even after rounding.
+ *  - Lambda_v^-1 = J M^-1 J^T = Y^T Y with Y = U^-1 J^T (M = U U^T, U upper,
+ *    factored once from the last joint, so Y has rows only for the joints
+ *    that move the point), positive semi-definite by construction even
+ *    after rounding.
+ *  - the per-cycle code writes each entry of the state once and never
+ *    clears or copies the whole state: on the MCU, memset/memcpy of a
+ *    struct this size (a byte loop in the firmware runtime) cost more than
+ *    the evaluation.
  * Every loop runs over the model's joint/point counts (bounded by
  * IG_MAX_JOINTS / IG_MAX_POINTS); nothing depends on the data. */
 #include "models/rbd/ig_rbd.h"
@@ -310,7 +326,8 @@ static void store_link_d(rbd_model *m, uint32_t i, const double align[9], const 
     m->link_mass_kg[i] = (ig_real)b->m;
     for (uint32_t k = 0u; k < 3u; k++) {
         m->link_com_m[i][k] = (ig_real)c[k];
-        m->link_moment_kgm[i][k] = (ig_real)(b->m * c[k]);
+        const double mc = b->m * c[k];
+        m->link_moment_kgm[i][k] = (ig_real)mc;
     }
     for (uint32_t k = 0u; k < 6u; k++) {
         m->link_inertia_kgm2[i][k] = (ig_real)i6[k];
@@ -318,12 +335,16 @@ static void store_link_d(rbd_model *m, uint32_t i, const double align[9], const 
     /* about the joint origin (parallel axes): I_o = I_c + m (|c|^2 E - c c^T);
      * every diagonal term a sum of non-negative parts */
     const double mm = b->m;
-    m->link_inertia_o_kgm2[i][0] = (ig_real)(i6[0] + (mm * ((c[1] * c[1]) + (c[2] * c[2]))));
-    m->link_inertia_o_kgm2[i][1] = (ig_real)(i6[1] + (mm * ((c[0] * c[0]) + (c[2] * c[2]))));
-    m->link_inertia_o_kgm2[i][2] = (ig_real)(i6[2] + (mm * ((c[0] * c[0]) + (c[1] * c[1]))));
-    m->link_inertia_o_kgm2[i][3] = (ig_real)(i6[3] - (mm * c[0] * c[1]));
-    m->link_inertia_o_kgm2[i][4] = (ig_real)(i6[4] - (mm * c[0] * c[2]));
-    m->link_inertia_o_kgm2[i][5] = (ig_real)(i6[5] - (mm * c[1] * c[2]));
+    double io[6];
+    io[0] = i6[0] + (mm * ((c[1] * c[1]) + (c[2] * c[2])));
+    io[1] = i6[1] + (mm * ((c[0] * c[0]) + (c[2] * c[2])));
+    io[2] = i6[2] + (mm * ((c[0] * c[0]) + (c[1] * c[1])));
+    io[3] = i6[3] - (mm * c[0] * c[1]);
+    io[4] = i6[4] - (mm * c[0] * c[2]);
+    io[5] = i6[5] - (mm * c[1] * c[2]);
+    for (uint32_t k = 0u; k < 6u; k++) {
+        m->link_inertia_o_kgm2[i][k] = (ig_real)io[k];
+    }
 }
 
 /* Rotation entries this close to 0 or +-1 are rounding of an exact value
@@ -515,37 +536,39 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
     if (st != IG_OK) {
         return st;
     }
-    rbd_model tmp;
+    /* Nothing below can fail (the description is valid), so the model is
+     * built in place: *m is still written only on IG_OK, without a
+     * model-sized temporary on the stack. */
     double prev_align[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
     double aligns[IG_MAX_JOINTS][9];
     uint32_t n = (uint32_t)d->n_joints;
-    tmp.desc = d;
-    tmp.n_joints = d->n_joints;
-    tmp.n_points = d->n_points;
-    tmp.has_payload = false;
+    m->desc = d;
+    m->n_joints = d->n_joints;
+    m->n_points = d->n_points;
+    m->has_payload = false;
     for (uint32_t i = 0u; i < (uint32_t)IG_MAX_JOINTS; i++) {
         /* unused joints stay zero: the struct is fully defined */
-        tmp.joint_is_prismatic[i] = false;
-        tmp.link_mass_kg[i] = ZERO;
-        tmp.rotor_inertia_kgm2[i] = ZERO;
-        tmp.pos_min[i] = ZERO;
-        tmp.pos_max[i] = ZERO;
+        m->joint_is_prismatic[i] = false;
+        m->link_mass_kg[i] = ZERO;
+        m->rotor_inertia_kgm2[i] = ZERO;
+        m->pos_min[i] = ZERO;
+        m->pos_max[i] = ZERO;
         for (uint32_t k = 0u; k < 9u; k++) {
-            tmp.fixed_rot[i][k] = ZERO;
+            m->fixed_rot[i][k] = ZERO;
         }
         for (uint32_t k = 0u; k < 3u; k++) {
-            tmp.fixed_pos_m[i][k] = ZERO;
-            tmp.link_com_m[i][k] = ZERO;
+            m->fixed_pos_m[i][k] = ZERO;
+            m->link_com_m[i][k] = ZERO;
         }
         for (uint32_t k = 0u; k < 6u; k++) {
-            tmp.link_inertia_kgm2[i][k] = ZERO;
-            tmp.link_inertia_o_kgm2[i][k] = ZERO;
+            m->link_inertia_kgm2[i][k] = ZERO;
+            m->link_inertia_o_kgm2[i][k] = ZERO;
         }
         for (uint32_t k = 0u; k < 3u; k++) {
-            tmp.link_moment_kgm[i][k] = ZERO;
+            m->link_moment_kgm[i][k] = ZERO;
         }
         double ident[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
-        store_fixed_rot_d(&tmp, i, ident);
+        store_fixed_rot_d(m, i, ident);
     }
     for (uint32_t i = 0u; i < n; i++) {
         const ig_joint_desc *j = &d->joints[i];
@@ -560,16 +583,16 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
         mat3_tmul_d(prev_align, rf, t);
         mat3_mul_d(t, aligns[i], fr);
         mat3_tvec_d(prev_align, j->origin_xyz_m, fp);
-        store_fixed_rot_d(&tmp, i, fr);
+        store_fixed_rot_d(m, i, fr);
         for (uint32_t k = 0u; k < 3u; k++) {
-            tmp.fixed_pos_m[i][k] = (ig_real)fp[k];
+            m->fixed_pos_m[i][k] = (ig_real)fp[k];
         }
-        tmp.joint_is_prismatic[i] = (j->type == IG_JOINT_PRISMATIC);
-        tmp.rotor_inertia_kgm2[i] = (ig_real)j->rotor_inertia_kgm2;
-        tmp.pos_min[i] = (ig_real)j->pos_min;
-        tmp.pos_max[i] = (ig_real)j->pos_max;
+        m->joint_is_prismatic[i] = (j->type == IG_JOINT_PRISMATIC);
+        m->rotor_inertia_kgm2[i] = (ig_real)j->rotor_inertia_kgm2;
+        m->pos_min[i] = (ig_real)j->pos_min;
+        m->pos_max[i] = (ig_real)j->pos_max;
         body_from_inertial_d(&j->link, &b);
-        store_link_d(&tmp, i, aligns[i], &b);
+        store_link_d(m, i, aligns[i], &b);
         for (uint32_t k = 0u; k < 9u; k++) {
             prev_align[k] = aligns[i][k];
         }
@@ -582,15 +605,15 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
     mat3_tmul_d(aligns[n - 1u], rfl, frl);
     mat3_tvec_d(aligns[n - 1u], d->flange_xyz_m, pfl);
     for (uint32_t k = 0u; k < 9u; k++) {
-        tmp.flange_rot[k] = (ig_real)frl[k];
+        m->flange_rot[k] = (ig_real)frl[k];
     }
     for (uint32_t k = 0u; k < 3u; k++) {
-        tmp.flange_pos_m[k] = (ig_real)pfl[k];
+        m->flange_pos_m[k] = (ig_real)pfl[k];
     }
     for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
-        tmp.point_link[p] = 0u;
+        m->point_link[p] = 0u;
         for (uint32_t k = 0u; k < 3u; k++) {
-            tmp.point_offset_m[p][k] = ZERO;
+            m->point_offset_m[p][k] = ZERO;
         }
     }
     for (uint32_t p = 0u; p < (uint32_t)d->n_points; p++) {
@@ -601,24 +624,23 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
             for (uint32_t k = 0u; k < 3u; k++) {
                 off[k] += pfl[k];
             }
-            tmp.point_link[p] = (uint8_t)(n - 1u);
+            m->point_link[p] = (uint8_t)(n - 1u);
         } else {
             mat3_tvec_d(aligns[pt->link], pt->offset_m, off);
-            tmp.point_link[p] = pt->link;
+            m->point_link[p] = pt->link;
         }
         for (uint32_t k = 0u; k < 3u; k++) {
-            tmp.point_offset_m[p][k] = (ig_real)off[k];
+            m->point_offset_m[p][k] = (ig_real)off[k];
         }
     }
-    tmp.payload.mass_kg = 0.0;
+    m->payload.mass_kg = 0.0;
     for (uint32_t k = 0u; k < 3u; k++) {
-        tmp.payload.com_m[k] = 0.0;
+        m->payload.com_m[k] = 0.0;
     }
     for (uint32_t k = 0u; k < 6u; k++) {
-        tmp.payload.inertia_kgm2[k] = 0.0;
+        m->payload.inertia_kgm2[k] = 0.0;
     }
-    store_last_link_d(&tmp, NULL);
-    *m = tmp;
+    store_last_link_d(m, NULL);
     return IG_OK;
 }
 
@@ -687,16 +709,15 @@ static void world_inertia6(const ig_real r[9], const ig_real i6[6], ig_real o6[6
     o6[S_YZ] = (t[3] * r[6]) + (t[4] * r[7]) + (t[5] * r[8]);
 }
 
-/* A zero the compiler cannot treat as a constant: runs of stores of it stay
- * plain stores. (GCC turns runs of constant-zero stores into memset calls,
- * and the MCU runtime's memset is a byte loop, about 4x slower.) */
-static const volatile ig_real k_store_zero = IG_R(0.0);
-
-static const ig_real k_identity[9] = {ONE, ZERO, ZERO, ZERO, ONE, ZERO, ZERO, ZERO, ONE};
-static const ig_real k_origin[3] = {ZERO, ZERO, ZERO};
-
 ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state *s)
 {
+    /* A zero the compiler cannot treat as a constant: runs of stores of it
+     * stay plain stores. (GCC turns runs of constant-zero stores into
+     * memset calls, and the MCU runtime's memset is a byte loop, about 4x
+     * slower.) */
+    static const volatile ig_real k_store_zero = IG_R(0.0);
+    static const ig_real k_identity[9] = {ONE, ZERO, ZERO, ZERO, ONE, ZERO, ZERO, ZERO, ONE};
+    static const ig_real k_origin[3] = {ZERO, ZERO, ZERO};
     if ((m == NULL) || (q == NULL) || (s == NULL)) {
         return IG_E_ARG;
     }
@@ -1089,7 +1110,7 @@ ig_status IG_SFX(ig_rbd_update)(const rbd_model *m, const ig_real q[], rbd_state
      * the solves below only touch the joints that move the point. A bad
      * pivot is recorded, replaced by 1 and the work continues (fixed cost). */
     bool pd = true;
-    ig_real inv_diag[IG_MAX_JOINTS];
+    ig_real inv_diag[IG_MAX_JOINTS] = {ONE, ONE, ONE, ONE, ONE, ONE, ONE};
     for (uint32_t jj = n; jj > 0u; jj--) {
         const uint32_t j = jj - 1u;
         ig_real *uj = s->chol_u[j];
@@ -1348,9 +1369,16 @@ ig_status IG_SFX(ig_rbd_reflected_mass_matrix)(const rbd_state *s, uint8_t point
     return IG_OK;
 }
 
-/* Newton steps for lambda_min (see the header): 24 steps take even a
- * triple root (linear convergence, ratio 2/3) to within 6e-5 of it. */
-#define NEWTON_STEPS 24u
+/* Newton steps for lambda_min (see the header). Below the smallest root,
+ * with e = l1 - x, a = l2 - x >= e, b = l3 - x >= e, the cubic is
+ * p = -e a b and p' = a b + e (a + b), so one step leaves
+ *     e' = e * e (a + b) / (a b + e (a + b)) <= (2/3) e
+ * (equality for a triple root, a = b = e; much less once e << a, b). From
+ * x = 0 (e = l1), 18 steps leave e <= (2/3)^18 l1 = 6.8e-4 l1 whatever the
+ * spectrum: the mass is heavier than the exact worst by at most 6.8e-4
+ * relative (before the shrink below). 18, not more: each step costs about
+ * 18 Cortex-M4 instructions, three points a cycle. */
+#define NEWTON_STEPS 18u
 
 /* Extra shrink of the Newton estimate in double (float: the float margins),
  * so that A - x I is positive definite by a margin above rounding. */

@@ -138,15 +138,22 @@ ig_status IG_TMPL_SFX(ig_rbd_reflected_mass_eig)(const IG_TMPL_SFX(ig_rbd_state)
 
 /* The largest reflected mass of the point over all directions (kg), i.e.
  * 1 / lambda_min(Lambda_v^-1). lambda_min is found by Newton's method on the
- * characteristic cubic from 0, a fixed 24 steps; in exact arithmetic the
+ * characteristic cubic from 0, a fixed 18 steps; in exact arithmetic the
  * iterates rise monotonically toward lambda_min and never pass it (the cubic
- * is concave and increasing below its smallest root). Because rounding can
+ * is concave and increasing below its smallest root), and each step at
+ * least cuts the distance to it by 1/3 (worst: a triple root), so 18 steps
+ * leave it within 6.8e-4 relative (proof at NEWTON_STEPS in ig_rbd.c). Because rounding can
  * break that argument for (nearly) rank-deficient matrices, the estimate is
  * shrunk (float margins; 1e-9 relative in double) and accepted only if
  * Lambda_v^-1 - x I is verified positive definite by an LDL^T whose pivots
  * exceed 8 eps trace; otherwise the cap is returned. So the result is never
- * below the true worst-direction mass (it may be heavier by at most 1e-3
- * relative when the three eigenvalues nearly coincide), capped as
- * ig_rbd_reflected_mass_along. Fixed cost. Bad point or invalid state:
+ * below the true worst-direction mass, capped as
+ * ig_rbd_reflected_mass_along. How much heavier: in double at most 6.8e-4
+ * relative plus the 1e-9 shrink (tests/unit/test_rbd_worst_steps.c, at
+ * triple, double and random smallest eigenvalues); in float the margins,
+ * and where the eigenvalues nearly coincide the rounding of the cubic's
+ * coefficients (about FLT_EPSILON^(1/3) relative and more: measured up to
+ * several times heavier, or the cap, for nearly isotropic matrices) -
+ * always on the heavy side. Fixed cost. Bad point or invalid state:
  * IG_ASSERT fails and the cap is returned. */
 IG_TMPL_REAL IG_TMPL_SFX(ig_rbd_worst_reflected_mass)(const IG_TMPL_SFX(ig_rbd_state) *s, uint8_t point);

@@ -109,6 +109,34 @@ bool ig_test_check_dbl(bool ok, double a, double b, const char *op, const char *
     return record(ok);
 }
 
+static const char *op_text(ig_test_op op)
+{
+    static const char *const k_text[] = {"==", "<=", "<", ">=", ">"};
+    return k_text[(int)op];
+}
+
+#define IG_TEST_APPLY(op, a, b)                                                                      \
+    (((op) == IG_TEST_EQ) ? ((a) == (b)) : ((op) == IG_TEST_LE) ? ((a) <= (b)) : ((op) == IG_TEST_LT) \
+                                                                                  ? ((a) < (b))       \
+                                                 : ((op) == IG_TEST_GE) ? ((a) >= (b)) : ((a) > (b)))
+
+bool ig_test_cmp_int(long long a, long long b, ig_test_op op, const char *file, int line, const char *ea,
+                     const char *eb)
+{
+    return ig_test_check_int(IG_TEST_APPLY(op, a, b), a, b, op_text(op), file, line, ea, eb);
+}
+
+bool ig_test_cmp_uint(unsigned long long a, unsigned long long b, ig_test_op op, const char *file, int line,
+                      const char *ea, const char *eb)
+{
+    return ig_test_check_uint(IG_TEST_APPLY(op, a, b), a, b, op_text(op), file, line, ea, eb);
+}
+
+bool ig_test_cmp_dbl(double a, double b, ig_test_op op, const char *file, int line, const char *ea, const char *eb)
+{
+    return ig_test_check_dbl(IG_TEST_APPLY(op, a, b), a, b, op_text(op), file, line, ea, eb);
+}
+
 bool ig_test_check_near(double a, double b, double tol, const char *file, int line, const char *ea, const char *eb)
 {
     bool ok = isfinite(a) && isfinite(b) && (fabs(a - b) <= tol);

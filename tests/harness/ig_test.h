@@ -42,6 +42,13 @@ bool ig_test_check_near(double a, double b, double tol, const char *file, int li
 bool ig_test_check_rel(double a, double b, double rel, const char *file, int line, const char *ea, const char *eb);
 bool ig_test_check_str(const char *a, const char *b, const char *file, int line, const char *ea, const char *eb);
 
+typedef enum { IG_TEST_EQ, IG_TEST_LE, IG_TEST_LT, IG_TEST_GE, IG_TEST_GT } ig_test_op;
+bool ig_test_cmp_int(long long a, long long b, ig_test_op op, const char *file, int line, const char *ea,
+                     const char *eb);
+bool ig_test_cmp_uint(unsigned long long a, unsigned long long b, ig_test_op op, const char *file, int line,
+                      const char *ea, const char *eb);
+bool ig_test_cmp_dbl(double a, double b, ig_test_op op, const char *file, int line, const char *ea, const char *eb);
+
 /* Number of failed checks so far in the current case (for early return). */
 int ig_test_case_failures(void);
 
@@ -49,21 +56,16 @@ int ig_test_case_failures(void);
 #define IG_SKIP(reason) ig_test_skip(reason)
 #define IG_CHECK(c) ig_test_check((c) ? true : false, __FILE__, __LINE__, #c)
 #define IG_CHECK_MSG(c, msg) ig_test_check((c) ? true : false, __FILE__, __LINE__, msg)
-#define IG_CHECK_EQ_INT(a, b) \
-    ig_test_check_int((long long)(a) == (long long)(b), (long long)(a), (long long)(b), "==", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_EQ_U(a, b)                                                                                       \
-    ig_test_check_uint((unsigned long long)(a) == (unsigned long long)(b), (unsigned long long)(a),               \
-                       (unsigned long long)(b), "==", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_LE(a, b) \
-    ig_test_check_dbl((double)(a) <= (double)(b), (double)(a), (double)(b), "<=", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_LT(a, b) \
-    ig_test_check_dbl((double)(a) < (double)(b), (double)(a), (double)(b), "<", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_GE(a, b) \
-    ig_test_check_dbl((double)(a) >= (double)(b), (double)(a), (double)(b), ">=", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_GT(a, b) \
-    ig_test_check_dbl((double)(a) > (double)(b), (double)(a), (double)(b), ">", __FILE__, __LINE__, #a, #b)
-#define IG_CHECK_EQ_DBL(a, b) \
-    ig_test_check_dbl((double)(a) == (double)(b), (double)(a), (double)(b), "==", __FILE__, __LINE__, #a, #b)
+/* Each operand is evaluated exactly once (the comparison is done inside the
+ * harness), so a check may wrap a call with side effects. */
+#define IG_CHECK_EQ_INT(a, b) ig_test_cmp_int((long long)(a), (long long)(b), IG_TEST_EQ, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_EQ_U(a, b) \
+    ig_test_cmp_uint((unsigned long long)(a), (unsigned long long)(b), IG_TEST_EQ, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_LE(a, b) ig_test_cmp_dbl((double)(a), (double)(b), IG_TEST_LE, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_LT(a, b) ig_test_cmp_dbl((double)(a), (double)(b), IG_TEST_LT, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_GE(a, b) ig_test_cmp_dbl((double)(a), (double)(b), IG_TEST_GE, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_GT(a, b) ig_test_cmp_dbl((double)(a), (double)(b), IG_TEST_GT, __FILE__, __LINE__, #a, #b)
+#define IG_CHECK_EQ_DBL(a, b) ig_test_cmp_dbl((double)(a), (double)(b), IG_TEST_EQ, __FILE__, __LINE__, #a, #b)
 /* |a - b| <= tol */
 #define IG_CHECK_NEAR(a, b, tol) ig_test_check_near((double)(a), (double)(b), (double)(tol), __FILE__, __LINE__, #a, #b)
 /* |a - b| <= rel * max(|a|, |b|) */

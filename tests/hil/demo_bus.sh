@@ -9,14 +9,14 @@ out="$1"
 pace="${2:-sync}"
 mkdir -p "$out"
 printf 'bus.fd = true\nbus.data_bitrate = 5000000\n' >"$out/fd.cfg"
-BATCH=()
-command -v chrt >/dev/null && chrt -b 0 true 2>/dev/null && BATCH=(chrt -b 0)
+# SCHED_BATCH for this shell and its children: fewer context switches (docs/simulator.md)
+command -v chrt >/dev/null && chrt -b -p 0 $$ >/dev/null 2>&1
 if [ "$pace" = sync ]; then tick=sync; else tick=timer; fi
-"${BATCH[@]}" build/impactguard --can vcan0 --robot panda --rate 1000 --config "$out/fd.cfg" --tick "$tick" \
+build/impactguard --can vcan0 --robot panda --rate 1000 --config "$out/fd.cfg" --tick "$tick" \
     --quiet >"$out/monitor.out" 2>&1 &
 mon=$!
 sleep 0.3
-timeout -s TERM 100 "${BATCH[@]}" build/ig-plant --can vcan0 --fd --pace "$pace" --answer-timeout-ms 3000 \
+timeout -s TERM 100 build/ig-plant --can vcan0 --fd --pace "$pace" --answer-timeout-ms 3000 \
     --scenario host_sim/scenarios/demo_face.scn --view --trace "$out/trace.csv" --monitor-pid "$mon"
 rc=$?
 kill -TERM "$mon" 2>/dev/null

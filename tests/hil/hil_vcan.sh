@@ -24,7 +24,11 @@ fail=0
 ok() { echo "ok   $1"; pass=$((pass + 1)); }
 bad() { echo "FAIL $1"; fail=$((fail + 1)); }
 W=$(mktemp -d /tmp/hil.XXXXXX)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$W"' EXIT
+# the logs of the last run stay in build/hil/last for inspection
+keep_logs() { kill $(jobs -p) 2>/dev/null; mkdir -p build/hil; rm -rf build/hil/last; mv "$W" build/hil/last 2>/dev/null || rm -rf "$W"; }
+trap keep_logs EXIT
+T0=$(date +%s)
+section() { echo "hil: [$(( $(date +%s) - T0 )) s] $*"; }
 env_name="${WITH_VCAN_ENV:-?}"
 pace="${HIL_PACE:-}"
 if [ -z "$pace" ]; then
@@ -71,7 +75,7 @@ run_pair() {
         --scenario "$scn" --monitor-pid "$mon" "$@" >"$W/$name.out" 2>&1
     local rc=$?
     kill -TERM "$mon" 2>/dev/null
-    for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 "$mon" 2>/dev/null || break; sleep 0.2; done
+    for _ in 1 2 3 4 5; do kill -0 "$mon" 2>/dev/null || break; sleep 0.2; done
     kill -KILL "$mon" 2>/dev/null
     wait "$mon" 2>/dev/null
     # candump lags behind under load: let it drain its queue (the log stops growing)
@@ -90,6 +94,7 @@ run_pair() {
 field() { sed -n "s/.* $2=\([^ ]*\).*/\1/p" "$W/$1.out" | head -1; }
 
 t_suite=$(date +%s)
+section "1. fault scenarios of the plant"
 # 1. every fault scenario of the plant reaches the safe stop in time (or is rejected)
 for s in host_sim/scenarios/fault_*.scn; do
     n=$(basename "$s" .scn)
@@ -98,10 +103,11 @@ for s in host_sim/scenarios/fault_*.scn; do
         ok "$n: $( [ -n "$within" ] && echo "safe stop $(field "$n" stop_state_ms) ms after the fault (documented limit ${within} ms)" || echo "faulty frames rejected, no stop needed")"
     else
         bad "$n (exit $?)"
-        tail -3 "$W/$n.out" "$W/$n.mon"
+        tail -n 3 "$W/$n.out" "$W/$n.mon"
     fi
 done
 
+section "2. faults from outside (cansend)"
 # 2. faults injected from outside with cansend (the plant holds each cycle
 #    of the window until an injected frame arrived: one per cycle)
 cat >"$W/ext.scn" <<'SCN'
@@ -126,7 +132,7 @@ for kind in crc:--ext-replace-state counter_jump:--ext-replace-state spoof:; do
           cansend vcan0 "$f" 2>/dev/null
       done <"$W/forge.$k" ) &
     inj=$!
-    if run_pair "$name" "$W/ext.scn" "$ALL_IDS" 180 --ext-window 1.2,0.03 $extra --ext-signal "$W/ext.go" \
+    if run_pair "$name" "$W/ext.scn" "$ALL_IDS" 180 --ext-window 1.2,0.012 $extra --ext-signal "$W/ext.go" \
         --expect-stop-ms 10 --end-after-stop-ms 200; then
         ok "$name: safe stop $(field "$name" stop_state_ms) ms after the first injected frame (limit 10 ms)"
     else
@@ -136,6 +142,7 @@ for kind in crc:--ext-replace-state counter_jump:--ext-replace-state spoof:; do
     wait "$inj" 2>/dev/null
 done
 
+section "3. demo sweep and the independent limit check"
 # 3. the demo sweep over vcan: contact within tolerance; independent limit check
 if run_pair demo host_sim/scenarios/demo_face.scn "$ALL_IDS" 240 && grep -q 'within_tolerance=1' "$W/demo.out"; then
     ok "demo_face over vcan: contact $(field demo contact) at $(field demo speed_m_s) m/s, $(field demo peak_force_N) N, within tolerance"
@@ -156,6 +163,7 @@ else
     bad "limit check did not detect commands 3x the clamp"
 fi
 
+section "4. python-can client and the DBC"
 # 4. python-can client reading STATUS frames from vcan0, decoded through the DBC (canmatrix)
 cat >"$W/ext2.scn" <<'SCN'
 robot panda
@@ -164,13 +172,13 @@ start 0 -0.3 0 -2.2 0 2.0 0.8
 move_cart 0.6 -0.4 0.45 speed 0.3 accel 2
 SCN
 if [ -f firmware/impactguard.dbc ]; then
-    /usr/bin/python3 - >"$W/dbc.out" 2>"$W/dbc.err" <<'PY' &
+    /usr/bin/python3 - "$W/py.ready" >"$W/pycan.out" 2>"$W/pycan.err" <<'PY' &
 import sys, can, canmatrix.formats
 db = canmatrix.formats.loadp_flat("firmware/impactguard.dbc")
 fr = db.frame_by_id(canmatrix.ArbitrationId(0x100))
 bus = can.interface.Bus(channel="vcan0", interface="socketcan", fd=True,
                         can_filters=[{"can_id": 0x100, "can_mask": 0x7FF}])
-open("/tmp/hil_py_ready", "w").close()
+open(sys.argv[1], "w").close()
 n = 0; states = set(); sig = {}
 while n < 200:
     m = bus.recv(timeout=60.0)
@@ -187,15 +195,15 @@ print("python-can read %d STATUS frames from vcan0; decoded signals %s; states s
 sys.exit(0 if n >= 200 else 1)
 PY
     py=$!
-    rm -f /tmp/hil_py_ready
-    for _ in $(seq 1 600); do [ -f /tmp/hil_py_ready ] && break; kill -0 $py 2>/dev/null || break; sleep 0.1; done
+    for _ in $(seq 1 1200); do [ -f "$W/py.ready" ] && break; kill -0 $py 2>/dev/null || break; sleep 0.1; done
+    section "   python-can ready"
     run_pair dbc "$W/ext2.scn" "vcan0,100:7FF" 120 >/dev/null
-    if wait $py; then ok "$(cat "$W/dbc.out")"; else bad "python-can + DBC decode: $(tail -2 "$W/dbc.err") $(cat "$W/dbc.out")"; fi
-    rm -f /tmp/hil_py_ready
-else
+    if wait $py; then ok "$(cat "$W/pycan.out")"; else bad "python-can + DBC decode: $(tail -n 2 "$W/pycan.err") $(cat "$W/pycan.out")"; fi
+    else
     bad "firmware/impactguard.dbc missing: cannot decode the status frames through the DBC"
 fi
 
+section "5. 60 s at 1 kHz"
 # 5. 60 s at 1 kHz, 7 joints: every cycle answered; latency, cycle time, overruns
 cat >"$W/long.scn" <<'SCN'
 robot panda

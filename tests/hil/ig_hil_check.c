@@ -20,7 +20,10 @@
  *    ig_collision_simulate): peak force x model-uncertainty factor <= the
  *    tolerance, chest deflection x factor <= the deflection limit. Sound by
  *    the model's monotonicity in mass and speed (the same argument as
- *    tests/property/test_monitor_safety_*.c). Nothing of the monitor's own
+ *    tests/property/test_monitor_safety_*.c); a bucket whose bound fails is
+ *    decided case by case at each case's own mass and speed in a second pass
+ *    over the log (only those cases count as violations; it stops after
+ *    100 of them). Nothing of the monitor's own
  *    limit code or the safety map is used. Points whose clamped speed is at
  *    most direction_eps_m_s (the monitor does not constrain them, see
  *    docs/monitor.md) and states outside the joint range + margin or not
@@ -49,11 +52,13 @@
 #define BUCKET_RATIO 1.02
 #define N_BUCKETS 512
 #define MAX_SAMPLES 400000
+#define EXACT_STOP_AFTER 100u /* exact violations after which the second pass stops */
 
 typedef struct {
     double v_max;     /* largest impact speed seen in the bucket */
     uint64_t line;    /* log line of that case */
     bool used;
+    bool failed;      /* the bucket bound failed: every case re-checked exactly */
 } bucket;
 
 static bucket g_b[IG_REGION_COUNT][IG_CONTACT_COUNT][N_BUCKETS];
@@ -90,6 +95,131 @@ static int bucket_of(double m)
 static double bucket_mass(int k)
 {
     return BUCKET_M0_KG * pow(BUCKET_RATIO, (double)k);
+}
+
+/* (F x U)/tolerance, or the chest deflection's ratio if larger, of the full
+ * model at (mass, speed); +inf when the model refuses the case (not
+ * assessable counts as a violation). */
+static double model_ratio(const ig_collision_params *cp, const ig_monitor_config *mc, int r, int c, double m,
+                          double v)
+{
+    ig_injury_indices ind;
+    if (!(v <= IG_COLLISION_SPEED_MAX_M_S) ||
+        ig_collision_simulate(cp, (ig_region)r, m, v, (ig_contact_case)c, &ind, NULL) != IG_OK) {
+        return INFINITY;
+    }
+    const double U = (double)mc->model_uncertainty_factor;
+    double ratio = ind.peak_force_N * U / (double)mc->force_limit_N[r];
+    if (r == IG_REGION_CHEST) {
+        const double rd = ind.chest_deflection_mm * U / (double)mc->chest_deflection_limit_mm;
+        ratio = rd > ratio ? rd : ratio;
+    }
+    return ratio;
+}
+
+/* Second pass over the log: every case that fell into a failed bucket is
+ * simulated at its own mass and speed. Returns the exact violations; the
+ * worst exact ratio in *worst. */
+static unsigned exact_recheck(const char *path, const ig_robot_desc *robot, const ig_monitor_config *mc,
+                              const ig_collision_params *cp, double allowance, double scale, bool quiet,
+                              unsigned *sims, double *worst)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return 1u;
+    }
+    static const char *const rn[] = {"frontal", "nasal", "larynx", "chest"};
+    ig_audit_candump_reader rd;
+    ig_audit_candump_reader_init(&rd, fp, path);
+    ig_native_rx rx;
+    (void)ig_native_rx_init(&rx, 14u);
+    (void)ig_rbd_set_payload_d(&g_model, NULL);
+    double q[IG_MAX_JOINTS] = {0};
+    bool have = false, valid = false;
+    unsigned viol = 0;
+    *worst = 0.0;
+    ig_audit_candump_record rec;
+    char err[300];
+    while (ig_audit_candump_next(&rd, &rec, err, sizeof err) == IG_OK) {
+        ig_native_msg m;
+        const ig_status ds = ig_native_decode(&rx, &rec.frame, &m);
+        ig_native_rx_cycle_end(&rx);
+        if (ds != IG_OK) {
+            continue;
+        }
+        if (m.kind == IG_NATIVE_MSG_JOINT_STATES_FD && m.joint_states.n_joints == robot->n_joints) {
+            have = true;
+            valid = true;
+            for (uint8_t j = 0; j < robot->n_joints; j++) {
+                const ig_joint_desc *jd = &robot->joints[j];
+                const double v = (double)m.joint_states.q_rad[j];
+                if (!isfinite(v) || v < jd->pos_min - (double)mc->pos_margin_rad ||
+                    v > jd->pos_max + (double)mc->pos_margin_rad) {
+                    valid = false;
+                }
+                q[j] = fmin(fmax(v, jd->pos_min), jd->pos_max);
+            }
+        } else if (m.kind == IG_NATIVE_MSG_CONFIG_ACK || m.kind == IG_NATIVE_MSG_CONFIG_ACK_FD) {
+            ig_inertial pl;
+            memset(&pl, 0, sizeof pl);
+            pl.mass_kg = (double)m.config_ack.applied.mass_kg;
+            for (int k = 0; k < 3; k++) {
+                pl.com_m[k] = (double)m.config_ack.applied.com_m[k];
+            }
+            if (m.config_ack.applied.has_inertia) {
+                for (int k = 0; k < 6; k++) {
+                    pl.inertia_kgm2[k] = (double)m.config_ack.applied.inertia_kgm2[k];
+                }
+            }
+            (void)ig_rbd_set_payload_d(&g_model, pl.mass_kg > 0.0 ? &pl : NULL);
+        } else if (m.kind == IG_NATIVE_MSG_VEL_CLAMPED_FD && have && valid &&
+                   ig_rbd_update_d(&g_model, q, &g_st) == IG_OK) {
+            double dq[IG_MAX_JOINTS] = {0};
+            for (uint8_t j = 0; j < robot->n_joints; j++) {
+                dq[j] = scale * (double)m.vel_all.dq_rad_s[j];
+            }
+            for (uint8_t p = 0; p < robot->n_points; p++) {
+                if ((mc->point_mask & (1u << p)) == 0u) {
+                    continue;
+                }
+                double v[3];
+                ig_rbd_point_velocity_d(&g_st, p, dq, v);
+                const double speed = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                if (speed <= (double)mc->direction_eps_m_s) {
+                    continue;
+                }
+                const double mass = ig_rbd_reflected_mass_along_d(&g_st, p, v);
+                const int k = bucket_of(mass);
+                for (int r = 0; r < IG_REGION_COUNT; r++) {
+                    for (int c = 0; c < IG_CONTACT_COUNT; c++) {
+                        if (!g_b[r][c][k].failed) {
+                            continue;
+                        }
+                        const double ratio = model_ratio(cp, mc, r, c, mass, speed + allowance);
+                        (*sims)++;
+                        *worst = ratio > *worst ? ratio : *worst;
+                        if (ratio > 1.0) {
+                            viol++;
+                            if (viol >= EXACT_STOP_AFTER) {
+                                fclose(fp);
+                                return viol; /* enough to fail; the rest would only cost time */
+                            }
+                            if (!quiet) {
+                                printf("hil-check: VIOLATION %s %s: point %u, mass %.4f kg, impact speed %.4f m/s "
+                                       "(log line %llu): (F x U)/tolerance %.4f\n",
+                                       rn[r], c == 0 ? "free" : "clamped", (unsigned)p, mass, speed + allowance,
+                                       (unsigned long long)rd.line_no, ratio);
+                            }
+                        }
+                    }
+                }
+            }
+        } else {
+            /* not needed */
+        }
+    }
+    fclose(fp);
+    return viol;
 }
 
 int main(int argc, char **argv)
@@ -134,7 +264,7 @@ int main(int argc, char **argv)
     ig_monitor_config_default(&mc, robot);
     const double cycle_s = 1.0 / (double)rate_hz;
     const double allowance = (double)mc.cart_accel_max_m_s2 * (cycle_s + (double)mc.latency_s);
-    const double U = (double)mc.model_uncertainty_factor;
+
     if (ig_rbd_model_init_d(&g_model, robot) != IG_OK) {
         fprintf(stderr, "ig-hil-check: the rigid-body model refused '%s'\n", robot->name);
         return 2;
@@ -269,7 +399,7 @@ int main(int argc, char **argv)
     /* the full model, once per bucket, region and contact case */
     ig_collision_params cp;
     ig_collision_params_default(&cp);
-    unsigned sims = 0, violations = 0;
+    unsigned sims = 0, violations = 0, n_failed_buckets = 0;
     double worst = 0.0, worst_m = 0.0, worst_v = 0.0;
     int worst_r = -1;
     uint64_t worst_line = 0;
@@ -277,27 +407,13 @@ int main(int argc, char **argv)
     for (int r = 0; r < IG_REGION_COUNT; r++) {
         for (int c = 0; c < IG_CONTACT_COUNT; c++) {
             for (int k = 0; k < N_BUCKETS; k++) {
-                const bucket *b = &g_b[r][c][k];
+                bucket *b = &g_b[r][c][k];
                 if (!b->used) {
                     continue;
                 }
                 double mk = bucket_mass(k);
-                ig_injury_indices ind;
-                double ratio;
-                ig_status cs = b->v_max <= IG_COLLISION_SPEED_MAX_M_S
-                                   ? ig_collision_simulate(&cp, (ig_region)r, mk, b->v_max, (ig_contact_case)c, &ind,
-                                                           NULL)
-                                   : IG_E_RANGE;
+                double ratio = model_ratio(&cp, &mc, r, c, mk, b->v_max);
                 sims++;
-                if (cs != IG_OK) {
-                    ratio = INFINITY; /* not assessable: counted as a violation */
-                } else {
-                    ratio = ind.peak_force_N * U / (double)mc.force_limit_N[r];
-                    if (r == IG_REGION_CHEST) {
-                        double rd2 = ind.chest_deflection_mm * U / (double)mc.chest_deflection_limit_mm;
-                        ratio = rd2 > ratio ? rd2 : ratio;
-                    }
-                }
                 if (ratio > worst) {
                     worst = ratio;
                     worst_m = mk;
@@ -306,23 +422,26 @@ int main(int argc, char **argv)
                     worst_line = b->line;
                 }
                 if (ratio > 1.0) {
-                    violations++;
-                    if (!quiet) {
-                        printf("hil-check: VIOLATION %s %s: mass <= %.3f kg at %.4f m/s (log line %llu): "
-                               "(F x U)/tolerance %.4f\n",
-                               rn[r], c == 0 ? "free" : "clamped", mk, b->v_max, (unsigned long long)b->line, ratio);
-                    }
+                    /* the bucket's bound (upper mass, largest speed) fails:
+                     * decided case by case at the exact mass below */
+                    b->failed = true;
+                    n_failed_buckets++;
                 }
             }
         }
     }
+    double worst_exact = 0.0;
+    if (n_failed_buckets > 0u) {
+        violations = exact_recheck(log_path, robot, &mc, &cp, allowance, scale, quiet, &sims, &worst_exact);
+    }
     printf("hil-check: %llu clamped commands, %llu checked against the full model (%llu point cases; %llu points "
-           "without motion, %llu commands at a rejected state, %llu before any state), %u model runs; worst "
-           "(F x U)/tolerance %.4f (%s, mass <= %.3f kg, impact speed %.4f m/s, log line %llu); violations %u\n",
+           "without motion, %llu commands at a rejected state, %llu before any state), %u model runs; worst bucket "
+           "bound (F x U)/tolerance %.4f (%s, mass <= %.3f kg, impact speed %.4f m/s, log line %llu); %u bucket "
+           "bounds above 1 re-checked case by case (worst exact %.4f); violations %u\n",
            (unsigned long long)n_clamped, (unsigned long long)n_checked, (unsigned long long)n_points_checked,
            (unsigned long long)n_points_still, (unsigned long long)n_invalid_state, (unsigned long long)n_no_state,
            sims, worst, worst_r >= 0 ? rn[worst_r] : "-", worst_m, worst_v, (unsigned long long)worst_line,
-           violations);
+           n_failed_buckets, worst_exact, violations);
     qsort(g_lat, g_nlat, sizeof g_lat[0], cmp_d);
     double jit[MAX_SAMPLES];
     size_t nj = g_ncyc;

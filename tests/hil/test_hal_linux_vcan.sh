@@ -231,7 +231,10 @@ check "error frame: bus-off counted, logged, stop output asserted (peer last_sto
     "$peer" "$(tail -2 "$T/e.out")"
 
 # ---- the interface goes down while running ---------------------------------
-printf 'stop_output = file:%s\n' "$T/down_value" >"$T/d.conf"
+# input checks relaxed for the scheduling jitter of user-mode Linux, so the
+# monitor is still in RUN (output released) when the interface goes away
+printf 'stop_output = file:%s\nconsistency_tol_rad = 0.5\nstale_cycles = 50\ninput_fault_cycles = 100\n' \
+    "$T/down_value" >"$T/d.conf"
 "$IG" --can vcan0 --robot test_2link --rate 100 --config "$T/d.conf" >"$T/d.out" 2>&1 &
 igp=$!
 sleep 0.3

@@ -3,7 +3,8 @@
  * target's writer (ig_audit_loggen). Clean logs give no finding; planted
  * violations (re-encoded with the protocol's encoders, valid E2E) are each
  * found at the cycle they were planted in; malformed logs are refused with
- * the file and line.
+ * the file and line; logs with nothing to check (no decodable frame, no
+ * STATUS cycle) are inconclusive, exit 2, never clean.
  *
  * For speed the audit guards only the nasal bone, clamped human: a subset
  * of what the firmware guarded (its default: nasal, larynx, chest, both
@@ -19,6 +20,7 @@
 #include "host_sim/audit/ig_audit_log.h"
 #include "host_sim/audit/ig_audit_loggen.h"
 #include "tests/harness/ig_test.h"
+#include "tests/harness/ig_test_proc.h"
 
 #define N_CYCLES 240u
 #define MAX_LINES 4000u
@@ -252,6 +254,8 @@ static void test_planted_violations_are_found_at_their_cycle(void)
     IG_CHECK(crc_found);
     IG_CHECK(stop_found);
     IG_CHECK(rep_found);
+    IG_CHECK(ig_audit_log_inconclusive(&res) == NULL);
+    IG_CHECK_EQ_INT(ig_audit_log_exit_code(&res), 1);
     ig_audit_log_free(&res);
     ig_audit_log_free(&clean);
 }
@@ -274,6 +278,124 @@ static void test_malformed_log_names_file_and_line(void)
     ig_audit_log_free(&res);
 }
 
+/* the lines of the run without its STATUS frames; returns their count */
+static size_t without_status(char **lines)
+{
+    size_t n = 0u;
+    for (size_t i = 0u; i < g_n; i++) {
+        ig_audit_candump_record rec;
+        char e[64];
+        if ((ig_audit_candump_parse_line(g_lines[i], strlen(g_lines[i]), &rec, e, sizeof e) == IG_OK) &&
+            (ig_native_identify(&rec.frame, NULL) == IG_NATIVE_MSG_STATUS)) {
+            continue;
+        }
+        lines[n++] = g_lines[i];
+    }
+    return n;
+}
+
+static void check_inconclusive(char *const *lines, size_t n, const char *want)
+{
+    static ig_audit_log_result res;
+    char err[256] = "";
+    ig_status st = audit(lines, n, &res, err, sizeof err);
+    IG_CHECK_EQ_INT(st, IG_OK);
+    const char *why = ig_audit_log_inconclusive(&res);
+    IG_CHECK(why != NULL);
+    if (why != NULL) {
+        IG_CHECK_STR(why, want);
+    }
+    IG_CHECK_EQ_INT(ig_audit_log_exit_code(&res), 2);
+    ig_audit_log_free(&res);
+}
+
+static void test_nothing_to_check_is_inconclusive(void)
+{
+    /* garbage only: every line skipped (not starting with '('), as canplayer does */
+    char *garbage[] = {"garbage line", "", "# a comment"};
+    check_inconclusive(garbage, 3u, "no frames");
+    /* one empty line (the empty file: the command-line case below) */
+    char *empty[] = {""};
+    check_inconclusive(empty, 1u, "no frames");
+    /* frames, but none of the protocol's ids (another node's traffic) */
+    char *foreign[] = {"(1700000000.000000) vcan0 7E5#0102", "(1700000000.001000) vcan0 7E6#"};
+    check_inconclusive(foreign, 2u, "no frames");
+    /* the run's frames without its STATUS frames: decodable, but no cycle */
+    static char *lines[MAX_LINES];
+    size_t n = without_status(lines);
+    IG_CHECK_LT(n, g_n);
+    IG_CHECK_GT(n, 0u);
+    check_inconclusive(lines, n, "no monitor status cycles");
+    /* the whole run is conclusive: exit 0 clean */
+    static ig_audit_log_result res;
+    char err[256];
+    IG_CHECK_EQ_INT(audit(g_lines, g_n, &res, err, sizeof err), IG_OK);
+    IG_CHECK(ig_audit_log_inconclusive(&res) == NULL);
+    IG_CHECK_EQ_INT(ig_audit_log_exit_code(&res), 0);
+    ig_audit_log_free(&res);
+}
+
+static void slurp(const char *path, char *buf, size_t cap)
+{
+    buf[0] = '\0';
+    FILE *f = fopen(path, "r");
+    if (f != NULL) {
+        size_t k = fread(buf, 1u, cap - 1u, f);
+        buf[k] = '\0';
+        (void)fclose(f);
+    }
+}
+
+/* build/ig-audit log on FILE: exit 2, the one line "FILE: WHY" on stderr,
+ * nothing on stdout, and the report written says inconclusive */
+static void expect_cli_inconclusive(const char *file, const char *why)
+{
+    char cmd[512];
+    (void)snprintf(cmd, sizeof cmd, "build/ig-audit log %s --robot panda --out build/test_audit_log_out --quiet", file);
+    static char out[4096];
+    static char err[4096];
+    IG_CHECK_EQ_INT(ig_test_proc_run_split(cmd, out, sizeof out, err, sizeof err), 2);
+    IG_CHECK_EQ_INT(ig_test_proc_lines(err), 1);
+    char want[256];
+    (void)snprintf(want, sizeof want, "%s: %s\n", file, why);
+    IG_CHECK_MSG(strstr(err, want) != NULL, err);
+    IG_CHECK_STR(out, "");
+    static char text[16384];
+    slurp("build/test_audit_log_out/report.md", text, sizeof text);
+    IG_CHECK(strstr(text, "INCONCLUSIVE") != NULL);
+    IG_CHECK(strstr(text, "clean") == NULL);
+    slurp("build/test_audit_log_out/findings.json", text, sizeof text);
+    IG_CHECK(strstr(text, "\"result\": \"inconclusive\"") != NULL);
+}
+
+static void test_command_line_refuses_to_call_nothing_clean(void)
+{
+    FILE *f = fopen("build/test_audit_log_garbage.log", "w");
+    IG_CHECK(f != NULL);
+    if (f != NULL) {
+        fputs("garbage line\n", f);
+        (void)fclose(f);
+    }
+    expect_cli_inconclusive("build/test_audit_log_garbage.log", "no frames");
+    f = fopen("build/test_audit_log_empty.log", "w");
+    IG_CHECK(f != NULL);
+    if (f != NULL) {
+        (void)fclose(f);
+    }
+    expect_cli_inconclusive("build/test_audit_log_empty.log", "no frames");
+    static char *lines[MAX_LINES];
+    const size_t n = without_status(lines);
+    f = fopen("build/test_audit_log_nostatus.log", "w");
+    IG_CHECK(f != NULL);
+    if (f != NULL) {
+        for (size_t i = 0u; i < n; i++) {
+            fprintf(f, "%s\n", lines[i]);
+        }
+        (void)fclose(f);
+    }
+    expect_cli_inconclusive("build/test_audit_log_nostatus.log", "no monitor status cycles");
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -281,5 +403,7 @@ int main(int argc, char **argv)
     IG_RUN(test_clean_log_has_no_finding);
     IG_RUN(test_planted_violations_are_found_at_their_cycle);
     IG_RUN(test_malformed_log_names_file_and_line);
+    IG_RUN(test_nothing_to_check_is_inconclusive);
+    IG_RUN(test_command_line_refuses_to_call_nothing_clean);
     return ig_test_finish();
 }

@@ -1,37 +1,23 @@
 /* ig-sim collide / table: every error path of the command line (exit 2,
- * one line naming the argument and its accepted range) and the success
- * paths (--json keys, --trace, --svg). Runs build/ig-sim (made by `make
+ * one line naming the argument and its accepted range; an unwritable
+ * output file is refused before anything is simulated or printed), the
+ * success paths (--json keys, --trace, --svg) and the chest compression
+ * marks of the table. Runs build/ig-sim (made by `make
  * all` before the tests) and the library parser directly. */
 #include "models/collision/ig_collision_cli.h"
 #include "tests/harness/ig_test.h"
+#include "tests/harness/ig_test_proc.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
 /* Runs cmd, captures stdout+stderr into out; returns the exit status. */
 static int run(const char *cmd, char *out, size_t cap)
 {
-    char full[512];
-    snprintf(full, sizeof full, "%s 2>&1", cmd);
-    FILE *p = popen(full, "r");
-    if (p == NULL) {
-        return -1;
-    }
-    size_t n = fread(out, 1, cap - 1u, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != '\0'; s++) {
-        n += (*s == '\n');
-    }
-    return n;
+    return ig_test_proc_run(cmd, IG_TEST_PROC_MERGE, out, cap);
 }
 
 static void expect_error(const char *args, const char *must_name)
@@ -40,7 +26,7 @@ static void expect_error(const char *args, const char *must_name)
     snprintf(cmd, sizeof cmd, "build/ig-sim %s", args);
     int rc = run(cmd, out, sizeof out);
     IG_CHECK_EQ_INT(rc, 2);
-    IG_CHECK_EQ_INT(count_lines(out), 1);
+    IG_CHECK_EQ_INT(ig_test_proc_lines(out), 1);
     IG_CHECK_MSG(strstr(out, must_name) != NULL, args);
 }
 
@@ -70,10 +56,17 @@ static void test_collide_error_paths(void)
     IG_CHECK(strstr(out, "[0, 10] m/s") != NULL);
     run("build/ig-sim collide --part nose --mass 0 --speed 1", out, sizeof out);
     IG_CHECK(strstr(out, "kg") != NULL);
-    /* unwritable output file */
-    IG_CHECK_EQ_INT(run("build/ig-sim collide --part nose --mass 67 --speed 1 --trace /nonexistent/dir/t.csv", out,
-                        sizeof out),
-                    2);
+    /* unwritable output files: refused up front, the one line only (no result printed first) */
+    expect_error("collide --part nose --mass 67 --speed 1 --trace /nonexistent/dir/t.csv", "--trace");
+    expect_error("collide --part nose --mass 67 --speed 1 --svg /nonexistent/dir/t.svg", "--svg");
+    expect_error("collide --part nose --mass 67 --speed 1 --json --svg /nonexistent/dir/t.svg", "/nonexistent/dir/t.svg");
+    expect_error("collide --part nose --mass 67 --speed 1 --trace build", "--trace"); /* a directory */
+    expect_error("collide --part nose --mass 67 --speed 1 --trace build/t_same.out --svg build/t_same.out", "--svg");
+    /* the --trace file opened before the --svg one failed is not left behind */
+    (void)remove("build/test_collide_left.csv");
+    expect_error("collide --part nose --mass 67 --speed 1 --trace build/test_collide_left.csv --svg /nonexistent/t.svg",
+                 "--svg");
+    IG_CHECK(access("build/test_collide_left.csv", F_OK) != 0);
 }
 
 static void test_table_error_paths(void)
@@ -99,7 +92,7 @@ static void test_collide_json_and_files(void)
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         IG_CHECK_MSG(strstr(out, keys[i]) != NULL, keys[i]);
     }
-    IG_CHECK_EQ_INT(count_lines(out), 1);
+    IG_CHECK_EQ_INT(ig_test_proc_lines(out), 1);
     FILE *f = fopen("build/test_collide.svg", "r");
     IG_CHECK(f != NULL);
     if (f != NULL) {
@@ -124,6 +117,87 @@ static void test_collide_json_and_files(void)
     IG_CHECK(strstr(out, "\"max_safe_speed_m_s\"") != NULL);
     rc = run("build/ig-sim collide --help", out, sizeof out);
     IG_CHECK_EQ_INT(rc, 0);
+}
+
+/* the mark a chest compression must get: ok below the 22 mm tolerance
+ * (paper Sec. 2.3), critical from the 31 mm of medium injury (Sec. 4.3.3),
+ * the band between */
+static const char *want_cc_mark(double cc_mm)
+{
+    return (cc_mm < IG_TOL_CHEST_DEFLECTION_MM) ? "ok" : ((cc_mm < 31.0) ? "band" : "critical");
+}
+
+static const char *symbol_of(const char *mark)
+{
+    return (strcmp(mark, "ok") == 0) ? "ok" : ((strcmp(mark, "band") == 0) ? "~" : "x");
+}
+
+static void test_table_marks_chest_compression(void)
+{
+    /* the library mark at the cited boundaries */
+    IG_CHECK_STR(ig_collision_cc_mark(IG_TOL_CHEST_DEFLECTION_MM - 1e-9), "ok");
+    IG_CHECK_STR(ig_collision_cc_mark(IG_TOL_CHEST_DEFLECTION_MM), "band");
+    IG_CHECK_STR(ig_collision_cc_mark(IG_COLLISION_CC_MEDIUM_INJURY_MM - 1e-9), "band");
+    IG_CHECK_STR(ig_collision_cc_mark(IG_COLLISION_CC_MEDIUM_INJURY_MM), "critical");
+    IG_CHECK_STR(ig_collision_cc_mark(NAN), "critical");
+    IG_CHECK_EQ_DBL(IG_COLLISION_CC_MEDIUM_INJURY_MM, 31.0);
+    /* JSON: every row and contact case carries cc_mark, consistent with its CC */
+    static char out[16384];
+    IG_CHECK_EQ_INT(run("build/ig-sim table --part chest --json", out, sizeof out), 0);
+    int n_marks = 0;
+    bool cc_only = false; /* a cell the force calls ok but the compression does not */
+    for (const char *p = strstr(out, "\"chest_deflection_mm\":"); p != NULL;
+         p = strstr(p + 1, "\"chest_deflection_mm\":")) {
+        const double cc = strtod(p + strlen("\"chest_deflection_mm\":"), NULL);
+        const char *m = strstr(p, "\"cc_mark\":\"");
+        if (!IG_CHECK(m != NULL)) {
+            return;
+        }
+        m += strlen("\"cc_mark\":\"");
+        IG_CHECK_MSG(strncmp(m, want_cc_mark(cc), strlen(want_cc_mark(cc))) == 0, m);
+        /* the force mark of the same cell comes before it */
+        const char *fm = p;
+        while ((fm > out) && (strncmp(fm, "\"force_mark\":\"", 14) != 0)) {
+            fm--;
+        }
+        if ((strncmp(fm + 14, "ok", 2) == 0) && (strcmp(want_cc_mark(cc), "ok") != 0)) {
+            cc_only = true;
+        }
+        n_marks++;
+    }
+    IG_CHECK_EQ_INT(n_marks, 8); /* 4 speeds x 2 contact cases */
+    IG_CHECK(cc_only);           /* the reviewer's case: force ok, CC above 22 mm */
+    /* text: per row, the CC mark stands before each CC value */
+    IG_CHECK_EQ_INT(run("build/ig-sim table --part chest", out, sizeof out), 0);
+    IG_CHECK(strstr(out, "CC marks:") != NULL);
+    int rows = 0;
+    for (char *line = strtok(out, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+        char tok[20][24];
+        int nt = 0;
+        for (const char *q = line; (*q != '\0') && (nt < 20);) {
+            while (*q == ' ') {
+                q++;
+            }
+            int len = 0;
+            while ((q[len] != ' ') && (q[len] != '\0') && (len < 23)) {
+                tok[nt][len] = q[len];
+                len++;
+            }
+            tok[nt][len] = '\0';
+            q += len;
+            nt += (len > 0) ? 1 : 0;
+        }
+        /* v | mF F mCC CC VC ma a | mF F mCC CC VC */
+        if ((nt != 15) || (strcmp(tok[1], "|") != 0)) {
+            continue;
+        }
+        rows++;
+        IG_CHECK_STR(tok[4], symbol_of(want_cc_mark(strtod(tok[5], NULL))));
+        IG_CHECK_STR(tok[12], symbol_of(want_cc_mark(strtod(tok[13], NULL))));
+        /* the force marks are kept */
+        IG_CHECK_STR(tok[2], symbol_of(ig_collision_force_mark(IG_REGION_CHEST, 1e3 * strtod(tok[3], NULL))));
+    }
+    IG_CHECK_EQ_INT(rows, 4);
 }
 
 static void test_parser_directly(void)
@@ -151,6 +225,7 @@ int main(int argc, char **argv)
     IG_RUN(test_collide_error_paths);
     IG_RUN(test_table_error_paths);
     IG_RUN(test_collide_json_and_files);
+    IG_RUN(test_table_marks_chest_compression);
     IG_RUN(test_parser_directly);
     return ig_test_finish();
 }

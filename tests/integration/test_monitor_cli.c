@@ -6,12 +6,12 @@
 #include "firmware/monitor/ig_monitor.h"
 #include "models/rbd/ig_robot.h"
 #include "tests/harness/ig_test.h"
+#include "tests/harness/ig_test_proc.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 #define READY "0,-0.785398,0,-2.356194,0,1.570796,0.785398"
 
@@ -20,16 +20,7 @@ static char g_buf[65536];
 /* Runs a shell command, captures stdout (and stderr when merge), returns the exit status. */
 static int run(const char *cmd, bool merge)
 {
-    char full[2048];
-    (void)snprintf(full, sizeof full, "%s %s", cmd, merge ? "2>&1" : "2>/dev/null");
-    FILE *f = popen(full, "r");
-    if (f == NULL) {
-        return -1;
-    }
-    size_t n = fread(g_buf, 1, sizeof g_buf - 1u, f);
-    g_buf[n] = '\0';
-    int st = pclose(f);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return ig_test_proc_run(cmd, merge ? IG_TEST_PROC_MERGE : IG_TEST_PROC_DROP, g_buf, sizeof g_buf);
 }
 
 /* The number after "key": (first occurrence at or after from). */
@@ -175,6 +166,77 @@ static void test_bases(void)
     IG_CHECK_LE(a[2], fmin(a[0], a[1]) + 1e-7);
 }
 
+/* The text after "key": in the n-th (0-based) object that has key, from from. */
+static const char *nth_key(const char *from, const char *key, int n)
+{
+    char pat[128];
+    (void)snprintf(pat, sizeof pat, "\"%s\": ", key);
+    const char *p = strstr(from, pat);
+    for (int i = 0; (i < n) && (p != NULL); i++) {
+        p = strstr(p + 1, pat);
+    }
+    return (p != NULL) ? p + strlen(pat) : NULL;
+}
+
+/* A region the configuration does not guard has no limit: null in JSON,
+ * "not guarded" in the text, never the monitor's 100 m/s placeholder. */
+static void test_unguarded_region_has_no_limit(void)
+{
+    static ig_monitor_config cfg;
+    const ig_robot_desc *d = ig_robot_find("panda");
+    ig_monitor_config_default(&cfg, d);
+    IG_CHECK(!cfg.region_guarded[IG_REGION_FRONTAL]); /* the default this test relies on */
+    IG_CHECK(cfg.region_guarded[IG_REGION_NASAL]);
+    for (int frontal = 0; frontal < 2; frontal++) {
+        char cmd[512];
+        (void)snprintf(cmd, sizeof cmd, "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.8,0.8,0,-0.8,0,0.8,0 --json%s",
+                       frontal ? " --frontal" : "");
+        IG_CHECK_EQ_INT(run(cmd, false), 0);
+        const char *g = nth_key(g_buf, "region_guarded", 0);
+        IG_CHECK(g != NULL);
+        if (g != NULL) {
+            IG_CHECK(strncmp(g, frontal ? "{\"frontal\": true" : "{\"frontal\": false", frontal ? 16u : 17u) == 0);
+        }
+        for (int p = 0; p < (int)d->n_points; p++) {
+            const char *a = nth_key(g_buf, "allowed_speed_m_s", p);
+            if (!IG_CHECK(a != NULL)) {
+                return;
+            }
+            IG_CHECK(strncmp(a, "{\"frontal\": ", 12u) == 0);
+            const char *v = a + 12;
+            if (frontal) {
+                const double x = strtod(v, NULL);
+                IG_CHECK(strncmp(v, "null", 4u) != 0);
+                IG_CHECK_GT(x, 0.0);
+                IG_CHECK_LT(x, 10.0); /* a real limit, below the collision model's speed range */
+            } else {
+                IG_CHECK(strncmp(v, "null", 4u) == 0);
+            }
+            /* a guarded region keeps its number */
+            const char *n = strstr(a, "\"nasal\": ");
+            IG_CHECK(n != NULL);
+            if (n != NULL) {
+                IG_CHECK(strncmp(n + 9, "null", 4u) != 0);
+                IG_CHECK_LT(strtod(n + 9, NULL), 10.0);
+            }
+            /* nor a force limit of 0 N or a predicted force for it */
+            const char *fl = nth_key(g_buf, "force_limit_N", p);
+            IG_CHECK(fl != NULL);
+            if (fl != NULL) {
+                IG_CHECK((strncmp(fl, "{\"frontal\": null", 16u) == 0) == !frontal);
+            }
+        }
+        IG_CHECK(strstr(g_buf, ": 100,") == NULL);
+        IG_CHECK(strstr(g_buf, ": 100}") == NULL);
+        (void)snprintf(cmd, sizeof cmd, "build/ig-sim limit --robot panda --q " READY " --dq-cmd 0.8,0.8,0,-0.8,0,0.8,0%s",
+                       frontal ? " --frontal" : "");
+        IG_CHECK_EQ_INT(run(cmd, false), 0);
+        IG_CHECK((strstr(g_buf, "not guarded") != NULL) == !frontal);
+        IG_CHECK(strstr(g_buf, "allowed speed m/s per region") != NULL);
+        IG_CHECK(strstr(g_buf, "100.0000") == NULL);
+    }
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -184,5 +246,6 @@ int main(int argc, char **argv)
     IG_RUN(test_text_output);
     IG_RUN(test_bad_arguments_exit_2);
     IG_RUN(test_bases);
+    IG_RUN(test_unguarded_region_has_no_limit);
     return ig_test_finish();
 }

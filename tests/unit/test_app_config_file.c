@@ -208,6 +208,56 @@ static void test_monitor_fault_keys(void)
 }
 
 /* The example of docs/configuration.md parses (run from the repository root). */
+/* latency_s and cart_accel_max_m_s2 may not remove the latency allowance,
+ * overspeed_tol_m_s is capped (docs/configuration.md, "Safety bounds"):
+ * refused below/above the bound with file:line:key, the range and the
+ * reason; accepted at the bound. */
+static void test_safety_bounds(void)
+{
+    expect_error("latency_s = 0\n", IG_E_RANGE, "cell.conf:1: latency_s: 0 is out of range [0.0005, 1]: ");
+    IG_CHECK_MSG(strstr(err, "latency allowance") != NULL, err);
+    expect_error("# x\nlatency_s = 0.0004\n", IG_E_RANGE, "cell.conf:2: latency_s: 0.0004 is out of range [0.0005, 1]");
+    expect_error("cart_accel_max_m_s2 = 0\n", IG_E_RANGE, "cell.conf:1: cart_accel_max_m_s2: 0 is out of range [1, 1000]: ");
+    IG_CHECK_MSG(strstr(err, "latency allowance") != NULL, err);
+    expect_error("cart_accel_max_m_s2 = 0.99\n", IG_E_RANGE, "cell.conf:1: cart_accel_max_m_s2: 0.99 is out of range");
+    expect_error("overspeed_tol_m_s = 0.05\n", IG_E_RANGE, "cell.conf:1: overspeed_tol_m_s: 0.05 is out of range [0, 0.02]: ");
+    IG_CHECK_MSG(strstr(err, "allowed speed") != NULL, err);
+    expect_error("overspeed_tol_m_s = 0.0201\n", IG_E_RANGE, "cell.conf:1: overspeed_tol_m_s:");
+    /* a plain sanity range says no reason */
+    expect_error("zone_margin_m = 11\n", IG_E_RANGE, "cell.conf:1: zone_margin_m: 11 is out of range [0, 10]");
+    IG_CHECK(strstr(err, "]: ") == NULL);
+    /* at the bounds: accepted and applied */
+    fresh();
+    EXPECT_ST(parse("latency_s = 0.0005\ncart_accel_max_m_s2 = 1\noverspeed_tol_m_s = 0.02\n"), IG_OK);
+    IG_CHECK_EQ_DBL(s.app.monitor.latency_s, 0.0005f);
+    IG_CHECK_EQ_DBL(s.app.monitor.cart_accel_max_m_s2, 1.0f);
+    IG_CHECK_EQ_DBL(s.app.monitor.overspeed_tol_m_s, 0.02f);
+    fresh();
+    EXPECT_ST(parse("overspeed_tol_m_s = 0\n"), IG_OK); /* tighter supervision: the safe side */
+    /* the message the documentation quotes is the parser's */
+    fresh();
+    EXPECT_ST(parse("# a\n# b\nlatency_s = 0\n"), IG_E_RANGE);
+    static char doc[65536];
+    FILE *fp = fopen("docs/configuration.md", "rb");
+    IG_CHECK(fp != NULL);
+    if (fp != NULL) {
+        const size_t n = fread(doc, 1, sizeof doc - 1, fp);
+        (void)fclose(fp);
+        doc[n] = '\0';
+        /* the doc wraps the quoted line: compare with whitespace runs as one space */
+        char flat[65536];
+        size_t k = 0u;
+        for (size_t i = 0u; (doc[i] != '\0') && (k + 1u < sizeof flat); i++) {
+            const bool sp = (doc[i] == ' ') || (doc[i] == '\n');
+            if (!sp || ((k > 0u) && (flat[k - 1u] != ' '))) {
+                flat[k++] = sp ? ' ' : doc[i];
+            }
+        }
+        flat[k] = '\0';
+        IG_CHECK_MSG(strstr(flat, err) != NULL, err);
+    }
+}
+
 static void test_documented_example_parses(void)
 {
     static char doc[65536];
@@ -247,5 +297,6 @@ int main(int argc, char **argv)
     IG_RUN(test_load_file);
     IG_RUN(test_monitor_fault_keys);
     IG_RUN(test_documented_example_parses);
+    IG_RUN(test_safety_bounds);
     return ig_test_finish();
 }

@@ -91,6 +91,69 @@ static void test_hic_exact_against_brute_force(void)
     free(a);
 }
 
+/* plain double loop over every window of at most w samples: the definition */
+static double hic_brute_force(const double *a, size_t n, double dt, size_t w, size_t *b1, size_t *b2)
+{
+    double best = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double integral = 0.0;
+        for (size_t j = i + 1; j < n && (j - i) <= w; j++) {
+            integral += 0.5 * dt * (fabs(a[j - 1]) + fabs(a[j]));
+            double tt = (double)(j - i) * dt;
+            double v = tt * pow(integral / tt, 2.5);
+            if (v > best) {
+                best = v;
+                *b1 = i;
+                *b2 = j;
+            }
+        }
+    }
+    return best;
+}
+
+static void test_hic_exact_on_pulse_shapes(void)
+{
+    /* The pruned search (rows skipped by an upper bound, the most promising
+     * row first) against the definition on the kinds of signal the model
+     * produces: a short sharp pulse, a long low hump with a rebound, noise
+     * on both, signed samples; several sample steps and windows, including
+     * records shorter than the window. */
+    ig_test_rng rng;
+    ig_test_rng_seed(&rng, 7u);
+    const double dts[3] = {1e-4, 1.2e-4, 3.75e-4};
+    const double windows[2] = {0.036, 0.015};
+    for (int shape = 0; shape < 4; shape++) {
+        for (int d = 0; d < 3; d++) {
+            for (int wi = 0; wi < 2; wi++) {
+                double dt = dts[d];
+                size_t n = (shape == 3) ? 40u : 500u;
+                double *a = malloc(n * sizeof *a);
+                for (size_t i = 0; i < n; i++) {
+                    double t = (double)i * dt;
+                    double v;
+                    if (shape == 0) { /* 5 ms half-sine at 20 ms */
+                        v = ((t > 0.02) && (t < 0.025)) ? 60.0 * sin(PI * (t - 0.02) / 0.005) : 0.0;
+                    } else if (shape == 1) { /* 40 ms hump, then a rebound of the other sign */
+                        v = (t < 0.04) ? 5.0 * sin(PI * t / 0.04) : -2.0 * sin(PI * (t - 0.04) / 0.03);
+                    } else { /* noise on a hump (shape 3: a record shorter than the window) */
+                        v = 3.0 * exp(-pow((t - 0.03) / 0.01, 2.0)) + ig_test_rng_uniform(&rng, -1.0, 1.0);
+                    }
+                    a[i] = v;
+                }
+                size_t w = (size_t)floor(windows[wi] / dt * (1.0 + 1e-9));
+                size_t e1 = 0, e2 = 0, i1 = 0, i2 = 0;
+                double expect = hic_brute_force(a, n, dt, w, &e1, &e2);
+                double hic = 0.0;
+                IG_CHECK_EQ_INT(ig_injury_hic(a, n, dt, windows[wi], &hic, &i1, &i2), IG_OK);
+                IG_CHECK_REL(hic, expect, 1e-12);
+                IG_CHECK(i2 > i1);
+                IG_CHECK((double)(i2 - i1) * dt <= windows[wi] * (1.0 + 1e-9));
+                free(a);
+            }
+        }
+    }
+}
+
 static void test_a3ms_constant_and_triangle(void)
 {
     const double dt = 1e-5;
@@ -201,6 +264,7 @@ int main(int argc, char **argv)
     IG_RUN(test_hic_half_sine);
     IG_RUN(test_hic_window_limit_constant_pulse);
     IG_RUN(test_hic_exact_against_brute_force);
+    IG_RUN(test_hic_exact_on_pulse_shapes);
     IG_RUN(test_a3ms_constant_and_triangle);
     IG_RUN(test_a3ms_short_record_and_window_check);
     IG_RUN(test_vc_sine_deflection);

@@ -1,6 +1,6 @@
 /* Unit tests of models/collision/ig_collision: input validation, the
- * contact cases, determinism, physical bounds from closed forms, and the
- * max-safe-speed bisection. */
+ * contact cases, determinism, physical bounds from closed forms, the choice
+ * of the fixed step, and the max-safe-speed bisection. */
 #include "models/collision/ig_collision.h"
 #include "tests/harness/ig_test.h"
 
@@ -31,8 +31,12 @@ static void test_refuses_bad_inputs_without_simulating(void)
     IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_NASAL, 67.0, 1.0, IG_CONTACT_FREE, &r, NULL),
                     IG_E_NONFINITE);
     ig_collision_params_default(&p);
-    p.step_s = 1e-3; /* too coarse */
+    p.step_s = 2e-3; /* too coarse: fewer than 3 samples per a3ms window */
     IG_CHECK_EQ_INT(ig_collision_params_validate(&p), IG_E_RANGE);
+    p.step_s = 0.0;
+    IG_CHECK_EQ_INT(ig_collision_params_validate(&p), IG_E_RANGE);
+    p.step_s = 1e-3; /* the largest bound allowed */
+    IG_CHECK_EQ_INT(ig_collision_params_validate(&p), IG_OK);
     ig_collision_params_default(&p);
     IG_CHECK_EQ_INT(ig_collision_params_validate(&p), IG_OK);
 }
@@ -83,9 +87,15 @@ static void test_clamped_without_drive_is_free_mass(void)
     p.brake_decel_m_s2 = 0.0;
     ig_injury_indices r;
     IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_NASAL, 67.0, 0.8, IG_CONTACT_CLAMPED, &r, NULL), IG_OK);
-    IG_CHECK_REL(r.peak_force_N, 0.8 * sqrt(3.8e4 * 67.0), 2e-3);
-    /* contact lasts half a period, pi sqrt(m / k) */
-    IG_CHECK_REL(r.contact_duration_s, 3.14159265358979 * sqrt(67.0 / 3.8e4), 2e-2);
+    IG_CHECK_REL(r.peak_force_N, 0.8 * sqrt(3.8e4 * 67.0), 1e-4);
+    /* contact lasts half a period, pi sqrt(m / k) (separation is located
+     * between samples, so far better than the 0.2 ms step) */
+    IG_CHECK_REL(r.contact_duration_s, 3.14159265358979 * sqrt(67.0 / 3.8e4), 1e-4);
+    /* the same for a light robot on the larynx: a short contact of
+     * pi sqrt(0.5 / 2.2e4) = 15 ms, peak between samples */
+    IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_LARYNX, 0.5, 2.0, IG_CONTACT_CLAMPED, &r, NULL), IG_OK);
+    IG_CHECK_REL(r.peak_force_N, 2.0 * sqrt(2.2e4 * 0.5), 1e-4);
+    IG_CHECK_REL(r.contact_duration_s, 3.14159265358979 * sqrt(0.5 / 2.2e4), 1e-4);
 }
 
 static void test_free_head_reduced_mass_bounds(void)
@@ -115,9 +125,62 @@ static void test_trace_is_filled(void)
     for (size_t i = 0; i < tr.count; i++) {
         fmax_tr = fmax(fmax_tr, buf[i].force_N);
     }
-    IG_CHECK_REL(fmax_tr, r.peak_force_N, 1e-12);
+    /* the reported peak includes the Hermite peak between samples: at or
+     * above every sample, and a sampled sine (h omega <= 0.08) keeps at
+     * least cos(0.04) of its peak */
+    IG_CHECK_LE(fmax_tr, r.peak_force_N);
+    IG_CHECK_GE(fmax_tr, cos(0.04) * r.peak_force_N);
     IG_CHECK_NEAR(buf[0].robot_pos_m, -0.30, 1e-12);
     IG_CHECK_NEAR(buf[0].robot_vel_m_s, 1.0, 1e-12);
+}
+
+static void test_step_choice(void)
+{
+    ig_collision_params p;
+    ig_collision_params_default(&p);
+    double h = 0.0;
+    for (int s = 0; s < (int)IG_REGION_COUNT; s++) {
+        for (int c = 0; c < (int)IG_CONTACT_COUNT; c++) {
+            const double masses[] = {0.05, 0.5, 4.0, 67.0, 2000.0};
+            double prev = 0.0;
+            for (int i = 0; i < 5; i++) {
+                IG_CHECK_EQ_INT(ig_collision_step_s(&p, (ig_region)s, masses[i], (ig_contact_case)c, &h), IG_OK);
+                /* at most the bound, and a whole fraction of the 3 ms a3ms window */
+                IG_CHECK_LE(h, p.step_s);
+                double k = 3e-3 / h;
+                IG_CHECK_NEAR(k, floor(k + 0.5), 1e-9);
+                /* a heavier robot never needs a smaller step */
+                IG_CHECK_GE(h, prev);
+                prev = h;
+                /* the contact spring against the robot alone (body fixed, the
+                 * slowest case) is resolved: h sqrt(k / m) <= 0.08 */
+                IG_CHECK_LE(h * sqrt(p.site[s].stiffness_N_m / masses[i]), 0.08 + 1e-12);
+            }
+        }
+    }
+    /* the free head at the frontal bone: against the pinned head's reduced
+     * mass (the lighter bound of test_free_head_reduced_mass_bounds is below
+     * it, so the contact mode is at least this fast) */
+    const double m = 4.5, I = 0.024, lc = 0.0508, l = 0.12, mr = 67.0;
+    double m_pin = (I + m * lc * lc) / (l * l);
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_FRONTAL, mr, IG_CONTACT_FREE, &h), IG_OK);
+    IG_CHECK_LE(h * sqrt(1e6 * (1.0 / mr + 1.0 / m_pin)), 0.08);
+    /* halving the bound below the step halves the step exactly */
+    p.step_s = 0.5 * h;
+    double h2 = 0.0;
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_FRONTAL, mr, IG_CONTACT_FREE, &h2), IG_OK);
+    IG_CHECK_REL(h2, 0.5 * h, 1e-12);
+    /* the soft sites take far larger steps than the frontal bone */
+    ig_collision_params_default(&p);
+    double h_nose = 0.0, h_front = 0.0;
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_NASAL, mr, IG_CONTACT_FREE, &h_nose), IG_OK);
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_FRONTAL, mr, IG_CONTACT_FREE, &h_front), IG_OK);
+    IG_CHECK_GT(h_nose, 2.0 * h_front);
+    /* errors as ig_collision_simulate */
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_NASAL, mr, IG_CONTACT_FREE, NULL), IG_E_ARG);
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_NASAL, 0.0, IG_CONTACT_FREE, &h), IG_E_RANGE);
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_NASAL, NAN, IG_CONTACT_FREE, &h), IG_E_NONFINITE);
+    IG_CHECK_EQ_INT(ig_collision_step_s(&p, IG_REGION_COUNT, mr, IG_CONTACT_FREE, &h), IG_E_ARG);
 }
 
 static void test_max_safe_speed_brackets_the_limit(void)
@@ -156,6 +219,7 @@ int main(int argc, char **argv)
     IG_RUN(test_clamped_without_drive_is_free_mass);
     IG_RUN(test_free_head_reduced_mass_bounds);
     IG_RUN(test_trace_is_filled);
+    IG_RUN(test_step_choice);
     IG_RUN(test_max_safe_speed_brackets_the_limit);
     return ig_test_finish();
 }

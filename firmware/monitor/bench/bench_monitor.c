@@ -78,12 +78,12 @@ static void models_part(void)
     for (uint32_t p = 0u; p < 3u && p < (uint32_t)g_cfg.robot->n_points; p++) {
         ig_monitor_point_eval e;
         ig_monitor_eval_point(&g_s, (uint8_t)p, g_in.dq_rad_s, dq_cmd, &e);
+        /* the predicted forces as the step computes them */
+        float f[IG_REGION_COUNT];
+        float lim[IG_REGION_COUNT];
+        ig_monitor_point_forces(&g_s, &e, e.speed_cmd_m_s, f, lim);
         for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
-            if (g_cfg.region_guarded[r]) {
-                float lim;
-                acc += ig_monitor_predicted_force_case(&g_cfg, (ig_region)r, (ig_contact_case)e.binding_contact[r],
-                                                       e.mass_kg, e.speed_cmd_m_s, &lim);
-            }
+            acc += f[r];
         }
         acc += e.alpha;
     }

@@ -19,7 +19,22 @@ typedef struct {
     void *ptr;
     double min;
     double max;
+    const char *why; /* reason for a bound beyond plain sanity (NULL: none), in the range error */
 } key_desc;
+
+/* Bounds that are safety rules, not sanity ranges (docs/configuration.md,
+ * "Safety bounds"). The latency allowance a_max * (T_cycle + latency_s)
+ * is the speed a point can gain before a clamped command takes effect
+ * (firmware/monitor); 0 in either factor silently removes it. */
+#define LATENCY_MIN_S 0.0005     /* input + output transport, one 250 us cycle each at 4 kHz (ig_app.h: cycle_us >= 250) */
+#define ACCEL_MIN_M_S2 1.0       /* sanity floor; the default is the Panda's 13 m/s^2 (docs/monitor.md) */
+#define OVERSPEED_TOL_MAX_M_S 0.02 /* 4-6 % of the allowed speeds at the nose for the Panda's points (0.33-0.50 m/s, ig-sim limit) */
+static const char why_latency[] = "less than the input + output transport at the fastest cycle (2 x 250 us) "
+                                  "would shrink or remove the latency allowance";
+static const char why_accel[] = "the latency allowance is a_max x (cycle + latency): below 1 m/s^2 it all but "
+                                "vanishes (use the arm's measured value)";
+static const char why_overspeed[] = "measured speed may exceed the clamp's target by this until the stop; more is "
+                                    "a sizeable share of the allowed speed";
 
 static const char *const region_names[IG_REGION_COUNT] = {"frontal", "nasal", "larynx", "chest"};
 static const char *const contact_names[IG_CONTACT_COUNT] = {"free", "clamped"};
@@ -57,7 +72,27 @@ static key_desc kd(val_type t, void *p, double lo, double hi)
     d.ptr = p;
     d.min = lo;
     d.max = hi;
+    d.why = NULL;
     return d;
+}
+
+/* The reason of a safety bound (NULL for a plain sanity range). */
+static const char *bound_reason(const char *key)
+{
+    static const struct {
+        const char *key;
+        const char *why;
+    } reasons[] = {
+        {"latency_s", why_latency},
+        {"cart_accel_max_m_s2", why_accel},
+        {"overspeed_tol_m_s", why_overspeed},
+    };
+    for (size_t i = 0; i < sizeof reasons / sizeof reasons[0]; i++) {
+        if (strcmp(key, reasons[i].key) == 0) {
+            return reasons[i].why;
+        }
+    }
+    return NULL;
 }
 
 /* Finds key; false if unknown. */
@@ -74,8 +109,8 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
 #define MON(f) offsetof(ig_target_settings, app.monitor.f)
 #define APP(f) offsetof(ig_target_settings, app.f)
         {"point_mask", T_U8, MON(point_mask), 1, 15},
-        {"latency_s", T_FLOAT, MON(latency_s), 0, 1},
-        {"cart_accel_max_m_s2", T_FLOAT, MON(cart_accel_max_m_s2), 0, 1000},
+        {"latency_s", T_FLOAT, MON(latency_s), LATENCY_MIN_S, 1},
+        {"cart_accel_max_m_s2", T_FLOAT, MON(cart_accel_max_m_s2), ACCEL_MIN_M_S2, 1000},
         {"basis", T_BASIS, MON(basis), 0, 0},
         {"chest_deflection_limit_mm", T_FLOAT, MON(chest_deflection_limit_mm), 0, 200},
         {"model_uncertainty_factor", T_FLOAT, MON(model_uncertainty_factor), 1, 10},
@@ -84,7 +119,7 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
         {"vel_margin_rel", T_FLOAT, MON(vel_margin_rel), 0, 1},
         {"consistency_tol_rad", T_FLOAT, MON(consistency_tol_rad), 0, 1},
         {"direction_eps_m_s", T_FLOAT, MON(direction_eps_m_s), 0, 1},
-        {"overspeed_tol_m_s", T_FLOAT, MON(overspeed_tol_m_s), 0, 10},
+        {"overspeed_tol_m_s", T_FLOAT, MON(overspeed_tol_m_s), 0, OVERSPEED_TOL_MAX_M_S},
         {"standstill_rad_s", T_FLOAT, MON(standstill_rad_s), 0, 1},
         {"stale_cycles", T_U16, MON(stale_cycles), 0, 65534},
         {"input_fault_cycles", T_U16, MON(input_fault_cycles), 0, 65534},
@@ -120,6 +155,7 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
     for (size_t i = 0; i < sizeof scalars / sizeof scalars[0]; i++) {
         if (strcmp(key, scalars[i].name) == 0) {
             *d = kd(scalars[i].type, (char *)s + scalars[i].off, scalars[i].lo, scalars[i].hi);
+            d->why = bound_reason(key);
             return true;
         }
     }
@@ -238,7 +274,11 @@ static bool apply_value(ig_target_settings *s, const key_desc *d, const char *v,
             return false;
         }
         if ((x < d->min) || (x > d->max)) {
-            fmt_err(msg, msg_len, "%s is out of range [%g, %g]", v, d->min, d->max);
+            if (d->why != NULL) {
+                fmt_err(msg, msg_len, "%s is out of range [%g, %g]: %s", v, d->min, d->max, d->why);
+            } else {
+                fmt_err(msg, msg_len, "%s is out of range [%g, %g]", v, d->min, d->max);
+            }
             return false;
         }
         if (d->type == T_FLOAT) {
@@ -468,7 +508,7 @@ ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_ta
             fmt_err(err, err_len, "%s:%u: %s: unknown key (see docs/configuration.md)", fname, line_no, key);
             return IG_E_CONFIG;
         }
-        char msg[200];
+        char msg[320];
         if (!apply_value(&work, &d, val, msg, sizeof msg)) {
             fmt_err(err, err_len, "%s:%u: %s: %s", fname, line_no, key, msg);
             return IG_E_RANGE;

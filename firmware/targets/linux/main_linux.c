@@ -2,6 +2,14 @@
  *
  *   impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402]
  *               [--config FILE] [--log FILE] [--quiet] [--cycles N]
+ *               [--tick timer|sync] [--tick-timeout-ms N] [--sync-id HEX]
+ *
+ * --tick timer (default): one cycle per timer tick at --rate.
+ * --tick sync: one cycle per received cycle-start frame (--sync-id, default
+ * 0x080, the CiA 301 SYNC) from the time master; no cycle start for
+ * --tick-timeout-ms (default 1000) of real time = lost data: the monitor
+ * falls back to its timer and its own rules end in the safe stop
+ * (firmware/targets/linux/ig_tick_sync.h, docs/simulator.md).
  *
  * Exit status: 0 after a safe stop (signal or --cycles), 1 on a runtime
  * failure (the stop output is asserted first), 2 for bad arguments, an
@@ -17,6 +25,7 @@
 #include "firmware/app/ig_app.h"
 #include "firmware/targets/linux/ig_canlog.h"
 #include "firmware/targets/linux/ig_config_file.h"
+#include "firmware/targets/linux/ig_tick_sync.h"
 #include "hal/linux/ig_hal_linux.h"
 #include "models/rbd/ig_robot.h"
 
@@ -30,7 +39,8 @@ static void on_signal(int sig)
 static void usage(FILE *fp)
 {
     fprintf(fp, "usage: impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402] [--config FILE]\n"
-                "                   [--log FILE] [--quiet] [--cycles N]\n");
+                "                   [--log FILE] [--quiet] [--cycles N] [--tick timer|sync] [--tick-timeout-ms N]\n"
+                "                   [--sync-id HEX]\n");
 }
 
 static int fail2(const char *msg)
@@ -78,12 +88,16 @@ static ig_target_settings g_settings;
 static ig_app g_app;
 static ig_hal_linux g_lx;
 static ig_canlog g_log;
+static ig_tick_sync g_sync;
+static ig_tick_sync_socket g_sync_sk;
 
 int main(int argc, char **argv)
 {
     const char *iface = NULL, *robot_name = NULL, *config_path = NULL, *log_path = NULL, *profile_name = "native";
     uint32_t rate_hz = 1000u, max_cycles = 0u;
     bool quiet = false;
+    bool tick_sync = false;
+    uint32_t tick_timeout_ms = 1000u, sync_id = IG_TICK_SYNC_ID_DEFAULT;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const bool has_val = (i + 1) < argc;
@@ -108,6 +122,24 @@ int main(int argc, char **argv)
                 snprintf(m, sizeof m, "--rate '%s': must be an integer 10..4000 (Hz)", argv[i]);
                 return fail2(m);
             }
+        } else if ((strcmp(a, "--tick") == 0) && has_val) {
+            const char *v = argv[++i];
+            if ((strcmp(v, "timer") != 0) && (strcmp(v, "sync") != 0)) {
+                return fail2("--tick: must be timer or sync");
+            }
+            tick_sync = strcmp(v, "sync") == 0;
+        } else if ((strcmp(a, "--tick-timeout-ms") == 0) && has_val) {
+            if (!parse_u32(argv[++i], 1u, 60000u, &tick_timeout_ms)) {
+                return fail2("--tick-timeout-ms: must be an integer 1..60000 (ms)");
+            }
+        } else if ((strcmp(a, "--sync-id") == 0) && has_val) {
+            char *end = NULL;
+            const char *v = argv[++i];
+            const unsigned long id = strtoul(v, &end, 16);
+            if ((*v == '\0') || (*end != '\0') || (*v == '-') || (id > 0x7FFu)) {
+                return fail2("--sync-id: must be an 11-bit id in hex, 0..7FF");
+            }
+            sync_id = (uint32_t)id;
         } else if ((strcmp(a, "--cycles") == 0) && has_val) {
             if (!parse_u32(argv[++i], 1u, 4000000000u, &max_cycles)) {
                 char m[160];
@@ -155,6 +187,21 @@ int main(int argc, char **argv)
         return fail2(err);
     }
 
+    /* the monitor's own check before touching the interface, so a bad
+     * configuration is reported (file, line, key) on any machine */
+    const ig_monitor_fault pre = ig_monitor_config_check(&g_settings.app.monitor);
+    if (pre != IG_MONITOR_FAULT_NONE) {
+        const char *key = ig_config_key_for_monitor_fault(pre);
+        const uint32_t line = ig_config_line_of(&g_settings, key);
+        if (line > 0u) {
+            snprintf(err, sizeof err, "%s:%u: %s: refused by the monitor (%s)", g_settings.file_name, line, key,
+                     ig_monitor_fault_name(pre));
+        } else {
+            snprintf(err, sizeof err, "configuration refused by the monitor: %s (%s)", ig_monitor_fault_name(pre),
+                     (key[0] != '\0') ? key : "see docs/configuration.md");
+        }
+        return fail2(err);
+    }
     ig_hal_linux_config lc;
     memset(&lc, 0, sizeof lc);
     lc.ifname = iface;
@@ -172,6 +219,12 @@ int main(int argc, char **argv)
     }
     ig_hal lx_hal = ig_hal_linux_hal(&g_lx);
     ig_hal hal = lx_hal;
+    if (tick_sync) {
+        const ig_tick_sync_io io = ig_tick_sync_socket_io(&g_sync_sk, g_lx.fd, ig_hal_linux_realtime_offset_us());
+        (void)ig_tick_sync_init(&g_sync, &lx_hal, &io, sync_id, tick_timeout_ms * 1000u);
+        hal = ig_tick_sync_hal(&g_sync);
+    }
+    const ig_hal base_hal = hal;
     FILE *log_fp = NULL;
     if (log_path != NULL) {
         log_fp = fopen(log_path, "w");
@@ -180,7 +233,7 @@ int main(int argc, char **argv)
             ig_hal_linux_close(&g_lx, true);
             return fail2(err);
         }
-        hal = ig_canlog_wrap(&g_log, &lx_hal, log_fp, iface, ig_hal_linux_realtime_offset_us());
+        hal = ig_canlog_wrap(&g_log, &base_hal, log_fp, iface, ig_hal_linux_realtime_offset_us());
     }
     const ig_status ist = ig_app_init(&g_app, &g_settings.app, &hal);
     if (ist != IG_OK) {
@@ -238,8 +291,9 @@ int main(int argc, char **argv)
     (void)sigaction(SIGTERM, &sa, NULL);
 
     if (!quiet) {
-        printf("impactguard: %s on %s, profile %s, %u Hz, %u joints%s%s\n", robot->name, iface, profile_name, rate_hz,
-               (unsigned)robot->n_joints, g_settings.app.bus.fd ? ", CAN FD" : "", log_path ? ", logging" : "");
+        printf("impactguard: %s on %s, profile %s, %u Hz, %u joints%s%s%s\n", robot->name, iface, profile_name, rate_hz,
+               (unsigned)robot->n_joints, g_settings.app.bus.fd ? ", CAN FD" : "", log_path ? ", logging" : "",
+               tick_sync ? ", bus-synchronous tick" : "");
         (void)fflush(stdout);
     }
     if (ig_hal_tick_start(&hal, g_settings.app.cycle_us) != IG_OK) {
@@ -282,10 +336,19 @@ int main(int argc, char **argv)
     }
     /* leave with the stop output asserted, whatever happened */
     (void)ig_hal_stop_output_set(&hal, true);
+    if (tick_sync) {
+        ig_tick_sync_flush(&g_sync);
+    }
     if (!quiet) {
         print_status(&g_app, (double)cycles / (double)rate_hz, overruns);
         printf("impactguard: stopped after %u cycles, overruns %u, max wake-up lateness %llu us, stop output %s\n",
                cycles, overruns, (unsigned long long)max_late_us, ig_app_stop_asserted(&g_app) ? "asserted" : "released");
+        if (tick_sync) {
+            printf("impactguard: bus-synchronous: %u cycle starts, %u timeouts (%u timer cycles), %llu socket calls, "
+                   "%u frames not sent\n",
+                   g_sync.cycles, g_sync.timeouts, g_sync.fallback_ticks, (unsigned long long)g_sync_sk.syscalls,
+                   g_sync.tx_lost);
+        }
     }
     if (log_fp != NULL) {
         (void)fclose(log_fp);
