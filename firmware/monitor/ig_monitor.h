@@ -60,6 +60,11 @@
 
 /* ---- enums (names stable; values only ever appended) ------------------- */
 
+/* Largest overspeed tolerance a configuration may set (m/s): a persistent
+ * excess up to it is not caught, so it is bounded to a few per cent of the
+ * allowed speeds the monitor typically enforces (0.3-0.6 m/s). */
+#define IG_MONITOR_OVERSPEED_TOL_MAX_M_S 0.02f
+
 typedef enum {
     IG_MONITOR_START_UP = 0,  /* waiting for complete, consistent data; zero command */
     IG_MONITOR_RUN = 1,       /* clamping the command */
@@ -162,7 +167,8 @@ typedef struct {
     float vel_margin_rel;             /* |dq| accepted up to vel_max * (1 + m) */
     float consistency_tol_rad;        /* |dq - dq_trapezoid| tolerance per sample interval */
     float direction_eps_m_s;          /* below this a point speed has no direction */
-    float overspeed_tol_m_s;          /* measured speed may exceed the clamp's target by this */
+    float overspeed_tol_m_s;          /* measured speed may exceed the clamp's target by this;
+                                       * 0..IG_MONITOR_OVERSPEED_TOL_MAX_M_S, default 0.01 */
     float standstill_rad_s;           /* |dq| at or below this on every joint = standstill */
     uint16_t stale_cycles;            /* age > stale_cycles: value rejected as stale */
     uint16_t input_fault_cycles;      /* consecutive faulty cycles > this: safe stop */

@@ -79,7 +79,13 @@ void ig_monitor_config_default(ig_monitor_config *cfg, const ig_robot_desc *robo
     cfg->vel_margin_rel = 0.10f;
     cfg->consistency_tol_rad = 0.001f;
     cfg->direction_eps_m_s = 0.001f;
-    cfg->overspeed_tol_m_s = 0.05f;
+    /* Measured speed may exceed the clamp's target (v_allowed - allowance)
+     * by this much without counting as overspeed: drive velocity noise and
+     * quantisation only (the native velocity LSB is 1e-4 rad/s). Kept small
+     * because a persistent excess is not covered by the latency allowance;
+     * it is part of the margin the uncertainty factor provides
+     * (docs/monitor.md). At most IG_MONITOR_OVERSPEED_TOL_MAX_M_S. */
+    cfg->overspeed_tol_m_s = 0.01f;
     cfg->standstill_rad_s = 0.01f;
     cfg->stale_cycles = 3u;
     cfg->input_fault_cycles = 5u;
@@ -168,7 +174,7 @@ ig_monitor_fault ig_monitor_config_check(const ig_monitor_config *cfg)
             f = IG_MONITOR_FAULT_CFG_STALE;
         } else if (cfg->input_fault_cycles > 1000u) {
             f = IG_MONITOR_FAULT_CFG_INPUT_FAULT;
-        } else if ((cfg->overspeed_cycles > 1000u) || !in_range(cfg->overspeed_tol_m_s, 0.0f, 1.0f)) {
+        } else if ((cfg->overspeed_cycles > 1000u) || !in_range(cfg->overspeed_tol_m_s, 0.0f, IG_MONITOR_OVERSPEED_TOL_MAX_M_S)) {
             f = IG_MONITOR_FAULT_CFG_OVERSPEED;
         } else if ((cfg->stop_ramp_cycles == 0u) || (cfg->stop_ramp_cycles > 10000u)) {
             f = IG_MONITOR_FAULT_CFG_STOP_RAMP;

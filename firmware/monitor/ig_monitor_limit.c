@@ -20,14 +20,14 @@ void ig_monitor_zero_bytes(void *p, size_t n)
     }
 }
 
-static float quad_form(const float a[6], const float u[3])
+static inline float quad_form(const float a[6], const float u[3])
 {
     /* u^T A u with A stored as xx yy zz xy xz yz */
     return (a[0] * u[0] * u[0]) + (a[1] * u[1] * u[1]) + (a[2] * u[2] * u[2]) +
            (2.0f * ((a[3] * u[0] * u[1]) + (a[4] * u[0] * u[2]) + (a[5] * u[1] * u[2])));
 }
 
-static float bilinear(const float a[6], const float u[3], const float w[3])
+static inline float bilinear(const float a[6], const float u[3], const float w[3])
 {
     return (a[0] * u[0] * w[0]) + (a[1] * u[1] * w[1]) + (a[2] * u[2] * w[2]) +
            (a[3] * ((u[0] * w[1]) + (u[1] * w[0]))) + (a[4] * ((u[0] * w[2]) + (u[2] * w[0]))) +
@@ -531,6 +531,11 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
                         ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + e->allowance_m_s) * window_s);
     const uint32_t idx = mass_index(s, m); /* once for every region */
     e->mass_index = idx;
+    /* MAP basis: each region's allowed speed and binding contact case is one
+     * read of the contact-reduced table (what allowed_speed_at returns for
+     * it), the row chosen once for all regions */
+    const bool map_only = (cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL);
+    const uint32_t row = ((m > 0.0f) && (idx < IG_MONITOR_MASS_GRID)) ? idx : IG_MONITOR_MASS_GRID;
     float v_allowed = IG_MONITOR_V_UNLIMITED_M_S;
     int8_t lim_region = -1;
     uint8_t active_mask = 0u;
@@ -541,7 +546,12 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
         float vr = IG_MONITOR_V_UNLIMITED_M_S;
         uint8_t bind = 0u;
         if (cfg->region_guarded[r]) {
-            vr = allowed_speed_at(s, (ig_region)r, m, idx, &bind);
+            if (map_only) {
+                vr = s->grid_v_min_m_s[r][row];
+                bind = s->grid_binding_contact[r][row];
+            } else {
+                vr = allowed_speed_at(s, (ig_region)r, m, idx, &bind);
+            }
         }
         e->v_region_m_s[r] = vr;
         e->binding_contact[r] = bind;

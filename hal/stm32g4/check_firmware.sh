@@ -1,6 +1,7 @@
 #!/bin/bash
 # Build checks of the STM32G474 image (issue 6), run by `make test`
-# (TEST_SCRIPTS) and `make bench` (--bench: only the bench lines):
+# (TEST_SCRIPTS) and `make bench` (with --bench, stdout carries only the
+# bench lines, diagnostics go to stderr, and a failed build gives no figures):
 #  1. `make firmware` builds build/stm32g4/impactguard.{elf,bin,hex};
 #  2. no heap or stdio symbol in the image (arm-none-eabi-nm);
 #  3. flash <= 128 KiB including the tables, RAM <= 32 KiB (arm-none-eabi-size;
@@ -22,7 +23,15 @@ result() {
 elf=build/stm32g4/impactguard.elf
 make -s --no-print-directory firmware >build/firmware-make.log 2>&1
 rc=$?
-[ $rc -eq 0 ] || tail -n 20 build/firmware-make.log
+if [ $rc -ne 0 ]; then
+    if [ $bench -eq 1 ]; then
+        # no figures of a stale image: the build's tail on stderr, exit 1
+        tail -n 20 build/firmware-make.log >&2
+        echo "check_firmware.sh: make firmware failed (exit $rc): no figures" >&2
+        exit 1
+    fi
+    tail -n 20 build/firmware-make.log
+fi
 [ -f build/stm32g4/impactguard.bin ] && [ -f build/stm32g4/impactguard.hex ]
 result "make firmware: impactguard.elf, .bin, .hex" $((rc | $?))
 if [ ! -f "$elf" ]; then
@@ -57,6 +66,10 @@ result "worst-case stack ${stack:-?} bytes within the ${budget}-byte stack (stat
 echo "bench: firmware_flash_bytes $flash bytes"
 echo "bench: firmware_ram_bytes $ram bytes"
 [ -n "$stack" ] && echo "bench: firmware_stack_bytes $stack bytes"
-[ $bench -eq 1 ] && exit 0
+if [ $bench -eq 1 ]; then
+    [ -n "$stack" ] && exit 0
+    echo "check_firmware.sh: stack_depth.py gave no worst-case stack (exit $rc)" >&2
+    exit 1
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

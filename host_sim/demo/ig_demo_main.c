@@ -52,6 +52,14 @@ static size_t g_n;
 
 /* ---- the run over vcan / UML -------------------------------------------- */
 
+static void sleep_until(double t0, double t);
+static double mono_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static ig_plant_contact_event g_bus_contact;
 
 static bool run_ok(const char *cmd)
@@ -100,6 +108,9 @@ static bool run_bus(const char *mode, const char *pace)
     }
     char line[1024];
     bool have_result = false;
+    /* the plant may run faster than real time (bus-synchronous): its view
+     * lines are shown paced at half real time so they can be read */
+    double t0 = -1.0;
     memset(&g_bus_contact, 0, sizeof g_bus_contact);
     while (fgets(line, sizeof line, p) != NULL) {
         if (strncmp(line, "ig-plant: contact ", 18) == 0) {
@@ -108,6 +119,13 @@ static bool run_bus(const char *mode, const char *pace)
             have_result = true;
             printf("  %s", line + 10);
         } else {
+            double t_line;
+            if (sscanf(line, "%lf s ", &t_line) == 1) {
+                if (t0 < 0.0) {
+                    t0 = mono_now_s() - 2.0 * t_line;
+                }
+                sleep_until(t0, 2.0 * t_line);
+            }
             fputs(line, stdout);
         }
         fflush(stdout);
@@ -122,6 +140,11 @@ static bool run_bus(const char *mode, const char *pace)
                 sample *s = &g_s[g_n];
                 if (sscanf(row, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &s->t, &s->v_req, &s->v_meas, &s->v_allowed,
                            &s->mass, &s->f_nasal, &s->f_larynx, &s->f_chest, &s->alpha, &s->state) == 10) {
+                    /* DIAG_FD forces saturate at 6553.5 N ("at least"): like
+                     * the unbounded in-process value, not plotted */
+                    s->f_nasal = s->f_nasal >= 6553.0 ? 99999.0 : s->f_nasal;
+                    s->f_larynx = s->f_larynx >= 6553.0 ? 99999.0 : s->f_larynx;
+                    s->f_chest = s->f_chest >= 6553.0 ? 99999.0 : s->f_chest;
                     g_n++;
                 }
             }
@@ -343,7 +366,7 @@ int main(int argc, char **argv)
         if (uml) {
             printf("           booting user-mode Linux (about 15 s) ...\n");
         }
-        printf("\n");
+        printf("live view from the plant's diagnostics (shown at half real time)\n\n");
         fflush(stdout);
         bus_done = run_bus(bus_mode, uml ? "sync" : "rt");
         if (!bus_done) {

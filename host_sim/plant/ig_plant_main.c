@@ -40,7 +40,8 @@
  * joint-state frame in the window: the injected one replaces it, as a frame
  * corrupted on the wire does. The window's start counts as the first fault;
  * --expect-stop-ms X expects the safe stop within X ms of it. --ext-signal
- * FILE is created when the window begins (the injector starts on it).
+ * FILE is created when the window begins and removed when it ends (the
+ * injector sends while it exists).
  * --forge prints N frames in cansend syntax for the injector: spoof
  * (VEL_REQUEST_FD, 3 rad/s on every joint, its own valid alive counters),
  * crc (JOINT_STATES_FD at the middle of each joint's range, valid counters,
@@ -563,6 +564,10 @@ int main(int argc, char **argv)
             }
             n = keep;
         }
+        if (!in_ext && ext_signalled && ext_signal != NULL) {
+            (void)remove(ext_signal); /* the window is over: the injector stops */
+            ext_signal = NULL;
+        }
         if (in_ext && ext_signal != NULL && !ext_signalled) {
             FILE *sf = fopen(ext_signal, "w");
             if (sf != NULL) {
@@ -634,6 +639,9 @@ int main(int argc, char **argv)
     }
     if (stalled) {
         (void)kill((pid_t)monitor_pid, SIGCONT);
+    }
+    if (ext_signalled && ext_signal != NULL) {
+        (void)remove(ext_signal);
     }
     const double wall_s = mono_s() - wall0;
     ig_plant_canio_close(&g_io);

@@ -5,8 +5,6 @@ PLANT_LIB_SRCS := $(addprefix host_sim/plant/,ig_plant_rng.c ig_plant_scenario.c
                   ig_plant_human.c ig_plant_motion.c ig_plant_contact.c ig_plant.c ig_plant_wire.c ig_plant_canio.c \
                   ig_plant_lockstep.c)
 HOST_SRCS += $(PLANT_LIB_SRCS)
-# the monitor's bus-synchronous cycle source (impactguard --tick sync), host code
-HOST_SRCS += firmware/targets/linux/ig_tick_sync.c
 FUZZ_TARGETS += scenario
 
 # build/ig-plant (over SocketCAN) and build/ig-demo (in-process lockstep).
@@ -20,10 +18,11 @@ build/ig-demo: build/host/obj/host_sim/demo/ig_demo_main.o build/host/lib/libig_
 HOST_PROGS += build/ig-plant build/ig-demo
 DEMO_CMD := build/ig-demo
 
-# HIL over vcan (one with_vcan.sh run; user-mode Linux when the kernel has no vcan)
+# HIL over vcan (one with_vcan.sh run; user-mode Linux when the kernel has no
+# vcan, then bus-synchronous pacing: docs/simulator.md)
 TEST_SCRIPTS += tests/hil/hil_vcan.sh
 .PHONY: hil
-hil: build/impactguard build/ig-plant
+hil: build/impactguard build/ig-plant build/hil/ig-hil-check
 	@tests/hil/hil_vcan.sh
 
 # build/hil/ig-hil-check: the HIL suite's independent limit check and figures

@@ -138,10 +138,16 @@ ig_real IG_SFX(ig_sqrt)(ig_real x)
 static ig_real sin_poly(ig_real r)
 {
     ig_real r2 = r * r;
+#if defined(IG_REAL_DOUBLE)
     ig_real p = IG_R(-7.6471637318198164759e-13);        /* -1/15! */
     p = p * r2 + IG_R(1.6059043836821614599e-10);        /* 1/13! */
     p = p * r2 + IG_R(-2.5052108385441718775e-8);        /* -1/11! */
     p = p * r2 + IG_R(2.7557319223985890653e-6);         /* 1/9! */
+#else
+    /* float: the r^11/11! term is below 2e-9 on |r| <= pi/4, far under the
+     * float rounding (6e-8), so the series stops at r^9 (fewer M4F cycles). */
+    ig_real p = IG_R(2.7557319223985890653e-6);          /* 1/9! */
+#endif
     p = p * r2 + IG_R(-1.9841269841269841270e-4);        /* -1/7! */
     p = p * r2 + IG_R(8.3333333333333333333e-3);         /* 1/5! */
     p = p * r2 + IG_R(-1.6666666666666666667e-1);        /* -1/3! */
@@ -151,10 +157,15 @@ static ig_real sin_poly(ig_real r)
 static ig_real cos_poly(ig_real r)
 {
     ig_real r2 = r * r;
+#if defined(IG_REAL_DOUBLE)
     ig_real p = IG_R(4.7794773323873852974e-14);         /* 1/16! */
     p = p * r2 + IG_R(-1.1470745597729724714e-11);       /* -1/14! */
     p = p * r2 + IG_R(2.0876756987868098979e-9);         /* 1/12! */
     p = p * r2 + IG_R(-2.7557319223985890653e-7);        /* -1/10! */
+#else
+    /* float: the r^12/12! term is below 1e-10 on |r| <= pi/4 */
+    ig_real p = IG_R(-2.7557319223985890653e-7);         /* -1/10! */
+#endif
     p = p * r2 + IG_R(2.4801587301587301587e-5);         /* 1/8! */
     p = p * r2 + IG_R(-1.3888888888888888889e-3);        /* -1/6! */
     p = p * r2 + IG_R(4.1666666666666666667e-2);         /* 1/4! */

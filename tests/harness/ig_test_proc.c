@@ -97,6 +97,22 @@ int ig_test_proc_run_split(const char *cmd, char *out, size_t out_cap, char *err
     return st;
 }
 
+size_t ig_test_proc_read_file(const char *path, char *buf, size_t cap)
+{
+    if ((buf == NULL) || (cap == 0u)) {
+        return 0u;
+    }
+    buf[0] = '\0';
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return 0u;
+    }
+    size_t n = fread(buf, 1u, cap - 1u, f);
+    buf[n] = '\0';
+    (void)fclose(f);
+    return n;
+}
+
 int ig_test_proc_lines(const char *s)
 {
     int n = 0;

@@ -29,6 +29,10 @@ int ig_test_proc_run(const char *cmd, ig_test_proc_stderr mode, char *out, size_
  * goes through a temporary file, so both are complete when it returns). */
 int ig_test_proc_run_split(const char *cmd, char *out, size_t out_cap, char *err, size_t err_cap);
 
+/* Reads the file a command wrote into buf (cap >= 1), NUL-terminated, cut
+ * at cap - 1 bytes; "" if it cannot be opened. Returns the bytes read. */
+size_t ig_test_proc_read_file(const char *path, char *buf, size_t cap);
+
 /* Number of '\n' in s (a one-line message has 1). */
 int ig_test_proc_lines(const char *s);
 

@@ -54,8 +54,11 @@ fi
 # frames are sent and read in batches (fewer context switches: in UML each
 # costs more than a system call); candump gets a larger share (nice -5) and a
 # 32 MB socket buffer so it never drops while it lags.
-BATCH=()
-command -v chrt >/dev/null && chrt -b 0 true 2>/dev/null && BATCH=(chrt -b 0)
+# (set once for this shell: every process it starts inherits the policy,
+# which saves an exec per process; an exec costs 0.1-0.3 s in UML)
+batch="SCHED_OTHER"
+command -v chrt >/dev/null && chrt -b -p 0 $$ >/dev/null 2>&1 && batch="SCHED_BATCH"
+echo "hil: scheduling policy of the processes: $batch"
 ALL_IDS="vcan0"
 LONG_IDS="vcan0,11F:7FF,10F:7FF"
 
@@ -65,13 +68,13 @@ LONG_IDS="vcan0,11F:7FF,10F:7FF"
 run_pair() {
     local name="$1" scn="$2" spec="$3" limit="$4"
     shift 4
-    "${BATCH[@]}" nice -n -5 candump -r 33554432 -L "$spec" >"$W/$name.log" 2>/dev/null &
+    nice -n -5 candump -r 33554432 -L "$spec" >"$W/$name.log" 2>/dev/null &
     local cd=$!
-    "${BATCH[@]}" "$MON_BIN" --can vcan0 --robot panda --rate 1000 --config "$W/fd.cfg" "${MON_TICK[@]}" \
+    "$MON_BIN" --can vcan0 --robot panda --rate 1000 --config "$W/fd.cfg" "${MON_TICK[@]}" \
         >"$W/$name.mon" 2>&1 &
     local mon=$!
     sleep 0.3
-    timeout -s TERM "$limit" "${BATCH[@]}" build/ig-plant --can vcan0 --fd --quiet "${PLANT_PACE[@]}" \
+    timeout -s TERM "$limit" build/ig-plant --can vcan0 --fd --quiet "${PLANT_PACE[@]}" \
         --scenario "$scn" --monitor-pid "$mon" "$@" >"$W/$name.out" 2>&1
     local rc=$?
     kill -TERM "$mon" 2>/dev/null
@@ -79,12 +82,12 @@ run_pair() {
     kill -KILL "$mon" 2>/dev/null
     wait "$mon" 2>/dev/null
     # candump lags behind under load: let it drain its queue (the log stops growing)
-    local s1=-1 s2
-    for _ in $(seq 1 100); do
+    local s1=-1 s2 i
+    for ((i = 0; i < 100; i++)); do
         s2=$(stat -c %s "$W/$name.log")
         [ "$s1" = "$s2" ] && break
         s1=$s2
-        sleep 0.3
+        sleep 0.2
     done
     kill -INT "$cd" 2>/dev/null
     wait "$cd" 2>/dev/null

@@ -335,17 +335,6 @@ static void test_nothing_to_check_is_inconclusive(void)
     ig_audit_log_free(&res);
 }
 
-static void slurp(const char *path, char *buf, size_t cap)
-{
-    buf[0] = '\0';
-    FILE *f = fopen(path, "r");
-    if (f != NULL) {
-        size_t k = fread(buf, 1u, cap - 1u, f);
-        buf[k] = '\0';
-        (void)fclose(f);
-    }
-}
-
 /* build/ig-audit log on FILE: exit 2, the one line "FILE: WHY" on stderr,
  * nothing on stdout, and the report written says inconclusive */
 static void expect_cli_inconclusive(const char *file, const char *why)
@@ -361,10 +350,10 @@ static void expect_cli_inconclusive(const char *file, const char *why)
     IG_CHECK_MSG(strstr(err, want) != NULL, err);
     IG_CHECK_STR(out, "");
     static char text[16384];
-    slurp("build/test_audit_log_out/report.md", text, sizeof text);
+    (void)ig_test_proc_read_file("build/test_audit_log_out/report.md", text, sizeof text);
     IG_CHECK(strstr(text, "INCONCLUSIVE") != NULL);
     IG_CHECK(strstr(text, "clean") == NULL);
-    slurp("build/test_audit_log_out/findings.json", text, sizeof text);
+    (void)ig_test_proc_read_file("build/test_audit_log_out/findings.json", text, sizeof text);
     IG_CHECK(strstr(text, "\"result\": \"inconclusive\"") != NULL);
 }
 

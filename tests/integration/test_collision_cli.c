@@ -93,16 +93,10 @@ static void test_collide_json_and_files(void)
         IG_CHECK_MSG(strstr(out, keys[i]) != NULL, keys[i]);
     }
     IG_CHECK_EQ_INT(ig_test_proc_lines(out), 1);
-    FILE *f = fopen("build/test_collide.svg", "r");
-    IG_CHECK(f != NULL);
-    if (f != NULL) {
-        char buf[256];
-        size_t n = fread(buf, 1, sizeof buf - 1u, f);
-        buf[n] = '\0';
-        IG_CHECK(strstr(buf, "<svg") != NULL);
-        fclose(f);
-    }
-    f = fopen("build/test_collide.csv", "r");
+    char buf[256];
+    IG_CHECK_GT(ig_test_proc_read_file("build/test_collide.svg", buf, sizeof buf), 0u);
+    IG_CHECK(strstr(buf, "<svg") != NULL);
+    FILE *f = fopen("build/test_collide.csv", "r");
     IG_CHECK(f != NULL);
     if (f != NULL) {
         int lines = 0, ch;

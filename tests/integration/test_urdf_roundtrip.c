@@ -12,6 +12,7 @@
 #include "models/urdf/ig_urdf.h"
 #include "models/urdf/ig_urdf_write.h"
 #include "tests/harness/ig_test.h"
+#include "tests/harness/ig_test_proc.h"
 #include "tests/integration/test_urdf_dump.h"
 
 #include <dirent.h>
@@ -19,7 +20,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 /* IG_CHECK_EQ_INT evaluates its arguments twice: calls with side effects
@@ -319,16 +319,7 @@ static void test_panda_hand_merge_matches_shipped(void)
 
 static int run_cmd(const char *cmd, char *out, size_t cap)
 {
-    char full[8300];
-    snprintf(full, sizeof full, "%s 2>&1", cmd);
-    FILE *p = popen(full, "r");
-    if (p == NULL) {
-        return -1;
-    }
-    size_t n = fread(out, 1, cap - 1u, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return ig_test_proc_run(cmd, IG_TEST_PROC_MERGE, out, cap);
 }
 
 static char *dump_to_string(const ig_robot_desc *d)

@@ -7,7 +7,8 @@
 # bound and why it holds: tests/target/ig_vec.h), and reports the Cortex-M
 # instruction counts (method: tests/target/ig_target.h) as bench lines.
 #   test_target_vectors.sh          the suite, ends with "N passed, N failed"
-#   test_target_vectors.sh --bench  only the bench lines
+#   test_target_vectors.sh --bench  only the bench lines on stdout (diagnostics on
+#                                   stderr; exit 1 without figures if the vectors fail)
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bench_only=0
@@ -22,8 +23,11 @@ out=build/target/vectors
 mkdir -p "$out"
 make -s --no-print-directory build/target/target_vectors.elf build/target/vectors_host >"$out/make.log" 2>&1
 rc=$?
+# diagnostics: on stdout in the suite, on stderr with --bench (whose stdout
+# carries only "bench: NAME VALUE UNIT" lines)
+diag() { if [ $bench_only -eq 1 ]; then "$@" >&2; else "$@"; fi; }
 if [ $rc -ne 0 ]; then
-    tail -n 30 "$out/make.log"
+    diag tail -n 30 "$out/make.log"
 fi
 [ $bench_only -eq 1 ] || result "vectors build for the host and for the Cortex-M4F" $rc
 if [ $rc -ne 0 ]; then
@@ -35,13 +39,18 @@ fi
 make -s --no-print-directory print-vec-have >"$out/have.txt" 2>/dev/null
 build/target/vectors_host >"$out/host.txt" 2>&1
 rc=$?
+rc_host=$rc
 [ $bench_only -eq 1 ] || result "host run (exit $rc)" $rc
 tests/target/run_qemu.sh build/target/target_vectors.elf "${IG_QEMU_TIMEOUT:-300}" >"$out/target.txt" 2>&1
 rc=$?
 [ $rc -eq 0 ] && grep -q '^vectors done$' "$out/target.txt"
 rc2=$?
 [ $bench_only -eq 1 ] || result "target run under qemu (exit $rc)" $rc2
-[ $rc2 -eq 0 ] || tail -n 5 "$out/target.txt"
+[ $rc2 -eq 0 ] || diag tail -n 5 "$out/target.txt"
+if [ $bench_only -eq 1 ] && { [ $rc_host -ne 0 ] || [ $rc2 -ne 0 ]; }; then
+    echo "test_target_vectors.sh: the vectors did not run (host exit $rc_host, target exit $rc): no figures" >&2
+    exit 1
+fi
 
 if [ $bench_only -eq 0 ]; then
     tags=$(awk '$3=="f"||$3=="u"{print $1}' "$out/host.txt" | sort -u | tr '\n' ' ')

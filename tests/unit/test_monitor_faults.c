@@ -672,6 +672,8 @@ static void m_cons(ig_monitor_config *c) { c->consistency_tol_rad = 0.0f; }
 static void m_stale(ig_monitor_config *c) { c->stale_cycles = 0u; }
 static void m_input(ig_monitor_config *c) { c->input_fault_cycles = 5000u; }
 static void m_over(ig_monitor_config *c) { c->overspeed_tol_m_s = NAN; }
+/* just above the cap: a larger tolerance would let a drive run persistently too fast */
+static void m_over_cap(ig_monitor_config *c) { c->overspeed_tol_m_s = IG_MONITOR_OVERSPEED_TOL_MAX_M_S * 1.001f; }
 static void m_ramp(ig_monitor_config *c) { c->stop_ramp_cycles = 0u; }
 static void m_timeout(ig_monitor_config *c) { c->stop_timeout_cycles = (uint16_t)(c->stop_ramp_cycles - 1u); }
 static void m_still(ig_monitor_config *c) { c->standstill_rad_s = -1.0f; }
@@ -695,7 +697,8 @@ static void test_config_refused_with_the_field_named(void)
         {m_zone_margin, IG_MONITOR_FAULT_CFG_ZONE_MARGIN}, {m_pos, IG_MONITOR_FAULT_CFG_POS_MARGIN},
         {m_vel, IG_MONITOR_FAULT_CFG_VEL_MARGIN},      {m_cons, IG_MONITOR_FAULT_CFG_CONSISTENCY},
         {m_stale, IG_MONITOR_FAULT_CFG_STALE},         {m_input, IG_MONITOR_FAULT_CFG_INPUT_FAULT},
-        {m_over, IG_MONITOR_FAULT_CFG_OVERSPEED},      {m_ramp, IG_MONITOR_FAULT_CFG_STOP_RAMP},
+        {m_over, IG_MONITOR_FAULT_CFG_OVERSPEED},      {m_over_cap, IG_MONITOR_FAULT_CFG_OVERSPEED},
+        {m_ramp, IG_MONITOR_FAULT_CFG_STOP_RAMP},
         {m_timeout, IG_MONITOR_FAULT_CFG_STOP_TIMEOUT}, {m_still, IG_MONITOR_FAULT_CFG_STANDSTILL},
         {m_startup, IG_MONITOR_FAULT_CFG_STARTUP},     {m_payload, IG_MONITOR_FAULT_CFG_PAYLOAD},
         {m_dir, IG_MONITOR_FAULT_CFG_DIRECTION},

@@ -11,8 +11,9 @@
 #define MAX_STEPS 16
 #define MAX_PER_STEP 8
 
-/* The harness's IG_CHECK_* macros evaluate their arguments more than once:
- * calls with side effects are stored first. A script: each recv call takes the next step (its frames, or a timeout). */
+/* Calls with side effects are stored before they are checked, so each runs
+ * exactly once whatever the check macros do. A script: each recv call takes
+ * the next step (its frames, or a timeout). */
 typedef struct {
     ig_can_frame f[MAX_STEPS][MAX_PER_STEP];
     size_t n[MAX_STEPS];

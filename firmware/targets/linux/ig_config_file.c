@@ -26,9 +26,15 @@ typedef struct {
  * "Safety bounds"). The latency allowance a_max * (T_cycle + latency_s)
  * is the speed a point can gain before a clamped command takes effect
  * (firmware/monitor); 0 in either factor silently removes it. */
-#define LATENCY_MIN_S 0.0005     /* input + output transport, one 250 us cycle each at 4 kHz (ig_app.h: cycle_us >= 250) */
-#define ACCEL_MIN_M_S2 1.0       /* sanity floor; the default is the Panda's 13 m/s^2 (docs/monitor.md) */
-#define OVERSPEED_TOL_MAX_M_S 0.02 /* 4-6 % of the allowed speeds at the nose for the Panda's points (0.33-0.50 m/s, ig-sim limit) */
+/* input + output transport, one 250 us cycle each at the fastest rate the
+ * app accepts (firmware/app/ig_app.h: cycle_us >= 250) */
+#define LATENCY_MIN_S 0.0005
+/* a floor against 0, not a realistic value: the default is the Panda's
+ * 13 m/s^2 (docs/monitor.md) */
+#define ACCEL_MIN_M_S2 1.0
+/* 4-6 % of the allowed speeds at the nasal bone for the Panda's points
+ * (0.33-0.50 m/s, `ig-sim limit` with the default configuration) */
+#define OVERSPEED_TOL_MAX_M_S 0.02
 static const char why_latency[] = "less than the input + output transport at the fastest cycle (2 x 250 us) "
                                   "would shrink or remove the latency allowance";
 static const char why_accel[] = "the latency allowance is a_max x (cycle + latency): below 1 m/s^2 it all but "

@@ -7,6 +7,8 @@
 # paths (recipe variables are expanded late and are fine).
 IG_FW_LINUX_MK := 1
 HOST_SRCS  += firmware/targets/linux/ig_config_file.c firmware/targets/linux/ig_canlog.c
+# the bus-synchronous cycle source (impactguard --tick sync, docs/simulator.md)
+HOST_SRCS  += firmware/targets/linux/ig_tick_sync.c
 HOST_PROGS += build/impactguard
 build/impactguard: build/host/obj/firmware/targets/linux/main_linux.o build/host/lib/libig_tables.a build/host/lib/libig.a
 	@mkdir -p $(@D)
