@@ -338,10 +338,36 @@ static float dequant(int32_t raw, double steps_per_unit)
     return (float)((double)raw / steps_per_unit);
 }
 
-/* ---- common encode / decode steps ------------------------------------------ */
+/* ---- common encode / decode steps ------------------------------------------
+ * Every encoder: tx_begin (argument check, zeroed payload buffer), its own
+ * field checks and packing, then tx_finish or tx_finish_after (E2E protect,
+ * frame out). Every decoder: rx_begin (argument check, identification,
+ * format and E2E), its own field checks, then one copy out. */
 
-static ig_status tx_finish(ig_native_tx *tx, int row, uint8_t *buf, ig_can_frame *f)
+static void buf_clear(uint8_t *buf)
 {
+    for (uint32_t i = 0u; i < IG_CAN_MAX_DATA; ++i) {
+        buf[i] = 0u;
+    }
+}
+
+/* false if any pointer is NULL (the caller returns IG_E_ARG); else buf (of
+ * IG_CAN_MAX_DATA bytes) is zeroed. m is the caller's message, checked only
+ * against NULL. */
+static bool tx_begin(const ig_native_tx *tx, const void *m, const ig_can_frame *f, uint8_t *buf)
+{
+    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+        return false;
+    }
+    buf_clear(buf);
+    return true;
+}
+
+/* Protects buf as the frame (kind, index) with the slot's next counter and
+ * writes *f; only on success is the counter advanced. */
+static ig_status tx_finish(ig_native_tx *tx, ig_native_msg_kind kind, uint8_t index, uint8_t *buf, ig_can_frame *f)
+{
+    const int row = row_of_kind(kind, index);
     if ((row < 0) || ((uint32_t)row >= IG_NATIVE_SLOT_COUNT)) {
         return IG_E_ARG;
     }
@@ -364,18 +390,24 @@ static ig_status tx_finish(ig_native_tx *tx, int row, uint8_t *buf, ig_can_frame
     return IG_OK;
 }
 
-static void buf_clear(uint8_t *buf)
+/* tx_finish once the payload packing returned pack_st == IG_OK; otherwise
+ * pack_st, with tx and *f untouched. */
+static ig_status tx_finish_after(ig_status pack_st, ig_native_tx *tx, ig_native_msg_kind kind, uint8_t index,
+                                 uint8_t *buf, ig_can_frame *f)
 {
-    for (uint32_t i = 0u; i < IG_CAN_MAX_DATA; ++i) {
-        buf[i] = 0u;
+    if (pack_st != IG_OK) {
+        return pack_st;
     }
+    return tx_finish(tx, kind, index, buf, f);
 }
 
-/* Identify, check flags/length and E2E. On IG_OK *row is the frame's row. */
-static ig_status rx_begin(ig_native_rx *rx, const ig_can_frame *f, ig_native_msg_kind k1, ig_native_msg_kind k2,
-                          int *row)
+/* Argument check (rx, f and the caller's output out, the latter only against
+ * NULL), identification as kind k1 or k2, flags/length and E2E. On IG_OK
+ * *row is the frame's row. */
+static ig_status rx_begin(ig_native_rx *rx, const ig_can_frame *f, const void *out, ig_native_msg_kind k1,
+                          ig_native_msg_kind k2, int *row)
 {
-    if ((rx == NULL) || (f == NULL)) {
+    if ((out == NULL) || (rx == NULL) || (f == NULL)) {
         return IG_E_ARG;
     }
     const ig_native_msg_kind k = ig_native_identify(f, NULL);
@@ -434,7 +466,8 @@ static bool index_ok(int8_t idx, int32_t max)
 
 ig_status ig_native_encode_status(ig_native_tx *tx, const ig_native_status *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
     if ((m->state > 15u) || (m->stop_category > 2u) || (m->payload_status >= (uint8_t)IG_NATIVE_CFG_RESULT_COUNT) ||
@@ -447,8 +480,6 @@ ig_status ig_native_encode_status(ig_native_tx *tx, const ig_native_status *m, i
     if (st != IG_OK) {
         return st;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 16u, 4u, m->state);
     put_bits(b, 20u, 1u, m->stop_output ? 1u : 0u);
     put_bits(b, 21u, 2u, m->stop_category);
@@ -459,16 +490,13 @@ ig_status ig_native_encode_status(ig_native_tx *tx, const ig_native_status *m, i
     put_bits(b, 48u, 8u, m->fault_code);
     put_bits(b, 56u, 1u, m->inputs_valid ? 1u : 0u);
     put_bits(b, 60u, 4u, m->payload_status);
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_STATUS, 0u), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_STATUS, 0u, b, f);
 }
 
 ig_status ig_native_decode_status(ig_native_rx *rx, const ig_can_frame *f, ig_native_status *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_STATUS, IG_NATIVE_MSG_STATUS, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_STATUS, IG_NATIVE_MSG_STATUS, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -530,29 +558,22 @@ static bool dec_joint(const uint8_t *d, uint32_t start, float *q, float *dq)
 
 ig_status ig_native_encode_joint_state(ig_native_tx *tx, const ig_native_joint_state *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL) || (m->joint >= IG_NATIVE_MAX_JOINTS)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b) || (m->joint >= IG_NATIVE_MAX_JOINTS)) {
         return IG_E_ARG;
     }
     if (m->cycle_tag > 15u) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
-    const ig_status st = enc_joint(m->q_rad, m->dq_rad_s, b, 16u);
-    if (st != IG_OK) {
-        return st;
-    }
     put_bits(b, 12u, 4u, m->cycle_tag);
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_JOINT_STATE, m->joint), b, f);
+    const ig_status st = enc_joint(m->q_rad, m->dq_rad_s, b, 16u);
+    return tx_finish_after(st, tx, IG_NATIVE_MSG_JOINT_STATE, m->joint, b, f);
 }
 
 ig_status ig_native_decode_joint_state(ig_native_rx *rx, const ig_can_frame *f, ig_native_joint_state *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_JOINT_STATE, IG_NATIVE_MSG_JOINT_STATE, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_JOINT_STATE, IG_NATIVE_MSG_JOINT_STATE, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -572,14 +593,13 @@ ig_status ig_native_decode_joint_state(ig_native_rx *rx, const ig_can_frame *f, 
 
 ig_status ig_native_encode_joint_states_fd(ig_native_tx *tx, const ig_native_joint_states *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
     if ((m->cycle_tag > 15u) || (m->n_joints < 1u) || (m->n_joints > IG_NATIVE_MAX_JOINTS)) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 12u, 4u, m->cycle_tag);
     put_bits(b, 16u, 8u, m->n_joints);
     for (uint32_t j = 0u; j < (uint32_t)m->n_joints; ++j) {
@@ -588,16 +608,13 @@ ig_status ig_native_encode_joint_states_fd(ig_native_tx *tx, const ig_native_joi
             return st;
         }
     }
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_JOINT_STATES_FD, 0u), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_JOINT_STATES_FD, 0u, b, f);
 }
 
 ig_status ig_native_decode_joint_states_fd(ig_native_rx *rx, const ig_can_frame *f, ig_native_joint_states *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_JOINT_STATES_FD, IG_NATIVE_MSG_JOINT_STATES_FD, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_JOINT_STATES_FD, IG_NATIVE_MSG_JOINT_STATES_FD, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -629,14 +646,13 @@ ig_status ig_native_decode_joint_states_fd(ig_native_rx *rx, const ig_can_frame 
 static ig_status enc_group(ig_native_tx *tx, ig_native_msg_kind kind, rounding rnd, const ig_native_vel_group *m,
                            ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL) || (m->group >= IG_NATIVE_VEL_GROUPS)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b) || (m->group >= IG_NATIVE_VEL_GROUPS)) {
         return IG_E_ARG;
     }
     if (m->cycle_tag > 15u) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 12u, 4u, m->cycle_tag);
     for (uint32_t k = 0u; k < IG_NATIVE_JOINTS_PER_GROUP; ++k) {
         const uint32_t joint = ((uint32_t)m->group * IG_NATIVE_JOINTS_PER_GROUP) + k;
@@ -656,16 +672,13 @@ static ig_status enc_group(ig_native_tx *tx, ig_native_msg_kind kind, rounding r
         }
         put_sbits(b, 16u + (16u * k), 16u, r);
     }
-    return tx_finish(tx, row_of_kind(kind, m->group), b, f);
+    return tx_finish(tx, kind, m->group, b, f);
 }
 
 static ig_status dec_group(ig_native_rx *rx, const ig_can_frame *f, ig_native_msg_kind kind, ig_native_vel_group *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, kind, kind, &row);
+    const ig_status st = rx_begin(rx, f, out, kind, kind, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -693,14 +706,13 @@ static ig_status dec_group(ig_native_rx *rx, const ig_can_frame *f, ig_native_ms
 static ig_status enc_all(ig_native_tx *tx, ig_native_msg_kind kind, rounding rnd, const ig_native_vel_all *m,
                          ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
     if ((m->cycle_tag > 15u) || (m->n_joints < 1u) || (m->n_joints > IG_NATIVE_MAX_JOINTS)) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 12u, 4u, m->cycle_tag);
     put_bits(b, 16u, 8u, m->n_joints);
     for (uint32_t j = 0u; j < (uint32_t)m->n_joints; ++j) {
@@ -711,16 +723,13 @@ static ig_status enc_all(ig_native_tx *tx, ig_native_msg_kind kind, rounding rnd
         }
         put_sbits(b, VEL_FD_SLOT0 + (16u * j), 16u, r);
     }
-    return tx_finish(tx, row_of_kind(kind, 0u), b, f);
+    return tx_finish(tx, kind, 0u, b, f);
 }
 
 static ig_status dec_all(ig_native_rx *rx, const ig_can_frame *f, ig_native_msg_kind kind, ig_native_vel_all *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, kind, kind, &row);
+    const ig_status st = rx_begin(rx, f, out, kind, kind, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -814,29 +823,22 @@ static ig_status enc_point(float mass, float speed, float allowed, uint8_t *b, u
 
 ig_status ig_native_encode_diag_point(ig_native_tx *tx, const ig_native_diag_point *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL) || (m->point >= IG_NATIVE_MAX_POINTS)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b) || (m->point >= IG_NATIVE_MAX_POINTS)) {
         return IG_E_ARG;
     }
     if (!index_ok(m->limiting_region, (int32_t)IG_NATIVE_REGIONS - 1)) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 12u, 4u, nibble_of_index(m->limiting_region));
     const ig_status st = enc_point(m->reflected_mass_kg, m->speed_m_s, m->allowed_speed_m_s, b, 16u);
-    if (st != IG_OK) {
-        return st;
-    }
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_DIAG_POINT, m->point), b, f);
+    return tx_finish_after(st, tx, IG_NATIVE_MSG_DIAG_POINT, m->point, b, f);
 }
 
 ig_status ig_native_decode_diag_point(ig_native_rx *rx, const ig_can_frame *f, ig_native_diag_point *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_DIAG_POINT, IG_NATIVE_MSG_DIAG_POINT, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_DIAG_POINT, IG_NATIVE_MSG_DIAG_POINT, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -855,11 +857,10 @@ ig_status ig_native_decode_diag_point(ig_native_rx *rx, const ig_can_frame *f, i
 
 ig_status ig_native_encode_diag_forces(ig_native_tx *tx, const ig_native_diag_forces *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     for (uint32_t r = 0u; r < IG_NATIVE_REGIONS; ++r) {
         if (ig_isfinite_f(m->force_N[r]) && (m->force_N[r] < 0.0f)) {
             return IG_E_RANGE;
@@ -871,16 +872,13 @@ ig_status ig_native_encode_diag_forces(ig_native_tx *tx, const ig_native_diag_fo
         }
         put_bits(b, 16u + (12u * r), 12u, (uint32_t)raw);
     }
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_DIAG_FORCES, 0u), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_DIAG_FORCES, 0u, b, f);
 }
 
 ig_status ig_native_decode_diag_forces(ig_native_rx *rx, const ig_can_frame *f, ig_native_diag_forces *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_DIAG_FORCES, IG_NATIVE_MSG_DIAG_FORCES, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_DIAG_FORCES, IG_NATIVE_MSG_DIAG_FORCES, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -902,14 +900,13 @@ ig_status ig_native_decode_diag_forces(ig_native_rx *rx, const ig_can_frame *f, 
 
 ig_status ig_native_encode_diag_fd(ig_native_tx *tx, const ig_native_diag_all *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
     if (m->n_points > IG_NATIVE_MAX_POINTS) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 16u, 8u, m->n_points);
     for (uint32_t p = 0u; p < IG_NATIVE_MAX_POINTS; ++p) {
         uint8_t nib = (uint8_t)IG_NATIVE_NONE_IDX;
@@ -932,16 +929,13 @@ ig_status ig_native_encode_diag_fd(ig_native_tx *tx, const ig_native_diag_all *m
             return st;
         }
     }
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_DIAG_FD, 0u), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_DIAG_FD, 0u, b, f);
 }
 
 ig_status ig_native_decode_diag_fd(ig_native_rx *rx, const ig_can_frame *f, ig_native_diag_all *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_DIAG_FD, IG_NATIVE_MSG_DIAG_FD, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_DIAG_FD, IG_NATIVE_MSG_DIAG_FD, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -1095,11 +1089,10 @@ static ig_status dec_payload_fd(const uint8_t *d, ig_native_payload *p)
 ig_status ig_native_encode_config_request(ig_native_tx *tx, const ig_native_config_request *m, bool fd,
                                           ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     ig_status st;
     if (fd) {
         put_bits(b, 16u, 8u, m->tag);
@@ -1107,19 +1100,13 @@ ig_status ig_native_encode_config_request(ig_native_tx *tx, const ig_native_conf
     } else {
         st = enc_payload_classic(&m->payload, b);
     }
-    if (st != IG_OK) {
-        return st;
-    }
-    return tx_finish(tx, row_of_kind(fd ? IG_NATIVE_MSG_CONFIG_REQUEST_FD : IG_NATIVE_MSG_CONFIG_REQUEST, 0u), b, f);
+    return tx_finish_after(st, tx, fd ? IG_NATIVE_MSG_CONFIG_REQUEST_FD : IG_NATIVE_MSG_CONFIG_REQUEST, 0u, b, f);
 }
 
 ig_status ig_native_decode_config_request(ig_native_rx *rx, const ig_can_frame *f, ig_native_config_request *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_CONFIG_REQUEST, IG_NATIVE_MSG_CONFIG_REQUEST_FD, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_CONFIG_REQUEST, IG_NATIVE_MSG_CONFIG_REQUEST_FD, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -1149,14 +1136,13 @@ ig_status ig_native_decode_config_request(ig_native_rx *rx, const ig_can_frame *
 
 ig_status ig_native_encode_config_ack(ig_native_tx *tx, const ig_native_config_ack *m, bool fd, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
     if ((uint32_t)m->result >= (uint32_t)IG_NATIVE_CFG_RESULT_COUNT) {
         return IG_E_RANGE;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     ig_status st;
     if (fd) {
         put_bits(b, 16u, 8u, m->tag);
@@ -1166,19 +1152,13 @@ ig_status ig_native_encode_config_ack(ig_native_tx *tx, const ig_native_config_a
         put_bits(b, 12u, 4u, (uint32_t)m->result);
         st = enc_payload_classic(&m->applied, b);
     }
-    if (st != IG_OK) {
-        return st;
-    }
-    return tx_finish(tx, row_of_kind(fd ? IG_NATIVE_MSG_CONFIG_ACK_FD : IG_NATIVE_MSG_CONFIG_ACK, 0u), b, f);
+    return tx_finish_after(st, tx, fd ? IG_NATIVE_MSG_CONFIG_ACK_FD : IG_NATIVE_MSG_CONFIG_ACK, 0u, b, f);
 }
 
 ig_status ig_native_decode_config_ack(ig_native_rx *rx, const ig_can_frame *f, ig_native_config_ack *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_CONFIG_ACK, IG_NATIVE_MSG_CONFIG_ACK_FD, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_CONFIG_ACK, IG_NATIVE_MSG_CONFIG_ACK_FD, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -1214,23 +1194,19 @@ ig_status ig_native_decode_config_ack(ig_native_rx *rx, const ig_can_frame *f, i
 
 ig_status ig_native_encode_fault_reset(ig_native_tx *tx, const ig_native_fault_reset *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b)) {
         return IG_E_ARG;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 16u, 16u, IG_NATIVE_FAULT_RESET_KEY);
     put_bits(b, 32u, 16u, m->fault_code);
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_FAULT_RESET, 0u), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_FAULT_RESET, 0u, b, f);
 }
 
 ig_status ig_native_decode_fault_reset(ig_native_rx *rx, const ig_can_frame *f, ig_native_fault_reset *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_FAULT_RESET, IG_NATIVE_MSG_FAULT_RESET, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_FAULT_RESET, IG_NATIVE_MSG_FAULT_RESET, &row);
     if (st != IG_OK) {
         return st;
     }
@@ -1247,24 +1223,20 @@ ig_status ig_native_decode_fault_reset(ig_native_rx *rx, const ig_can_frame *f, 
 
 ig_status ig_native_encode_heartbeat(ig_native_tx *tx, const ig_native_heartbeat *m, ig_can_frame *f)
 {
-    if ((tx == NULL) || (m == NULL) || (f == NULL) || (m->node > 1u)) {
+    uint8_t b[IG_CAN_MAX_DATA];
+    if (!tx_begin(tx, m, f, b) || (m->node > 1u)) {
         return IG_E_ARG;
     }
-    uint8_t b[IG_CAN_MAX_DATA];
-    buf_clear(b);
     put_bits(b, 16u, 8u, m->node_state);
     put_bits(b, 24u, 32u, m->uptime_ms);
     put_bits(b, 56u, 8u, IG_NATIVE_PROTOCOL_VERSION);
-    return tx_finish(tx, row_of_kind(IG_NATIVE_MSG_HEARTBEAT, m->node), b, f);
+    return tx_finish(tx, IG_NATIVE_MSG_HEARTBEAT, m->node, b, f);
 }
 
 ig_status ig_native_decode_heartbeat(ig_native_rx *rx, const ig_can_frame *f, ig_native_heartbeat *out)
 {
     int row = -1;
-    if (out == NULL) {
-        return IG_E_ARG;
-    }
-    const ig_status st = rx_begin(rx, f, IG_NATIVE_MSG_HEARTBEAT, IG_NATIVE_MSG_HEARTBEAT, &row);
+    const ig_status st = rx_begin(rx, f, out, IG_NATIVE_MSG_HEARTBEAT, IG_NATIVE_MSG_HEARTBEAT, &row);
     if (st != IG_OK) {
         return st;
     }

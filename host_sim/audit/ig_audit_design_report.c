@@ -301,8 +301,9 @@ int ig_audit_cmp_double(const void *a, const void *b)
     return (x < y) ? -1 : (x > y) ? 1 : 0;
 }
 
-static void write_md(FILE *f, const ig_audit_design_result *res)
+static void write_md(FILE *f, const void *ctx)
 {
+    const ig_audit_design_result *res = ctx;
     const ig_audit_design_opts *o = &res->opts;
     const ig_audit_limits *L = &o->limits;
     char b1[32], b2[32], b3[32], b4[32], b5[32], now[32];
@@ -562,8 +563,9 @@ static void json_pcts(FILE *f, const double *x)
     fputc(']', f);
 }
 
-static void write_json(FILE *f, const ig_audit_design_result *res)
+static void write_json(FILE *f, const void *ctx)
 {
+    const ig_audit_design_result *res = ctx;
     const ig_audit_design_opts *o = &res->opts;
     fprintf(f, "{\n  \"audit\": \"design\",\n  \"robot\": ");
     ig_audit_json_str(f, o->robot->name);
@@ -582,8 +584,7 @@ static void write_json(FILE *f, const ig_audit_design_result *res)
     json_pcts(f, ig_audit_design_pct);
     fprintf(f, ",\n  \"v_everywhere_m_s\": {\"paper\": ");
     ig_audit_json_num(f, res->v_everywhere[0]);
-    fprintf(f, ", \"iso\": ");
-    ig_audit_json_num(f, res->v_everywhere[1]);
+    ig_audit_json_key_num(f, "iso", res->v_everywhere[1]);
     fprintf(f, "},\n  \"points\": [\n");
     for (size_t p = 0u; p < res->n_points; p++) {
         const ig_audit_design_point *pt = &res->point[p];
@@ -619,8 +620,7 @@ static void write_json(FILE *f, const ig_audit_design_result *res)
             const ig_audit_design_config *c = &pt->worst[k];
             fprintf(f, "%s\n       {\"sample\": %llu, \"mass_kg\": ", (k > 0u) ? "," : "", (unsigned long long)c->sample);
             ig_audit_json_num(f, c->mass_kg);
-            fprintf(f, ", \"speed_m_s\": ");
-            ig_audit_json_num(f, c->speed_m_s);
+            ig_audit_json_key_num(f, "speed_m_s", c->speed_m_s);
             fprintf(f, ", \"q\": [");
             for (uint8_t j = 0u; j < res->robot.n_joints; j++) {
                 fprintf(f, "%s%.9g", (j > 0u) ? ", " : "", c->q[j]);
@@ -638,16 +638,11 @@ static void write_json(FILE *f, const ig_audit_design_result *res)
         const ig_audit_design_speed_answer *a = &res->speed_answer[k];
         fprintf(f, "%s\n    {\"speed_m_s\": ", (k > 0u) ? "," : "");
         ig_audit_json_num(f, a->speed_m_s);
-        fprintf(f, ", \"max_mass_paper_kg\": ");
-        ig_audit_json_num(f, a->max_mass_paper_kg);
-        fprintf(f, ", \"max_mass_monitor_kg\": ");
-        ig_audit_json_num(f, a->max_mass_monitor_kg);
-        fprintf(f, ", \"max_mass_iso_face_kg\": ");
-        ig_audit_json_num(f, a->max_mass_iso_kg);
-        fprintf(f, ", \"payload_limit_paper_kg\": ");
-        ig_audit_json_num(f, a->payload_limit_paper_kg);
-        fprintf(f, ", \"payload_limit_monitor_kg\": ");
-        ig_audit_json_num(f, a->payload_limit_monitor_kg);
+        ig_audit_json_key_num(f, "max_mass_paper_kg", a->max_mass_paper_kg);
+        ig_audit_json_key_num(f, "max_mass_monitor_kg", a->max_mass_monitor_kg);
+        ig_audit_json_key_num(f, "max_mass_iso_face_kg", a->max_mass_iso_kg);
+        ig_audit_json_key_num(f, "payload_limit_paper_kg", a->payload_limit_paper_kg);
+        ig_audit_json_key_num(f, "payload_limit_monitor_kg", a->payload_limit_monitor_kg);
         fprintf(f, "}");
     }
     fprintf(f, "\n  ],\n  \"mass_questions\": [");
@@ -655,14 +650,10 @@ static void write_json(FILE *f, const ig_audit_design_result *res)
         const ig_audit_design_mass_answer *a = &res->mass_answer[k];
         fprintf(f, "%s\n    {\"mass_kg\": ", (k > 0u) ? "," : "");
         ig_audit_json_num(f, a->mass_kg);
-        fprintf(f, ", \"label\": ");
-        ig_audit_json_str(f, a->label);
-        fprintf(f, ", \"max_speed_paper_m_s\": ");
-        ig_audit_json_num(f, a->max_speed_paper_m_s);
-        fprintf(f, ", \"max_speed_monitor_m_s\": ");
-        ig_audit_json_num(f, a->max_speed_monitor_m_s);
-        fprintf(f, ", \"max_speed_iso_face_m_s\": ");
-        ig_audit_json_num(f, a->max_speed_iso_m_s);
+        ig_audit_json_key_str(f, "label", a->label);
+        ig_audit_json_key_num(f, "max_speed_paper_m_s", a->max_speed_paper_m_s);
+        ig_audit_json_key_num(f, "max_speed_monitor_m_s", a->max_speed_monitor_m_s);
+        ig_audit_json_key_num(f, "max_speed_iso_face_m_s", a->max_speed_iso_m_s);
         fprintf(f, "}");
     }
     fprintf(f, "\n  ],\n  \"wall_time_s\": {\"sweep\": %.3f, \"curve\": %.3f, \"total\": %.3f}\n}\n", res->sweep_s,
@@ -674,19 +665,12 @@ bool ig_audit_design_write_report(const ig_audit_design_result *res, const char 
     if (!ig_audit_mkdir(dir, err, err_len)) {
         return false;
     }
-    FILE *f = ig_audit_open_in(dir, "report.md", err, err_len);
-    if (f == NULL) {
+    bool ok = true;
+    if (!ig_audit_write_file(dir, "report.md", write_md, res, &ok, err, err_len) ||
+        !ig_audit_write_file(dir, "results.json", write_json, res, &ok, err, err_len)) {
         return false;
     }
-    write_md(f, res);
-    bool ok = ig_audit_close_ok(f, true);
-    f = ig_audit_open_in(dir, "results.json", err, err_len);
-    if (f == NULL) {
-        return false;
-    }
-    write_json(f, res);
-    ok = ig_audit_close_ok(f, ok);
-    f = ig_audit_open_in(dir, "distribution.csv", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "distribution.csv", err, err_len);
     if (f == NULL) {
         return false;
     }

@@ -16,8 +16,9 @@ static const char *basis_name(ig_monitor_basis b)
                                          : "the paper's collision model";
 }
 
-static void write_md(FILE *f, const ig_audit_log_result *res)
+static void write_md(FILE *f, const void *ctx)
 {
+    const ig_audit_log_result *res = ctx;
     const ig_monitor_config *mc = &res->opts.app.monitor;
     char now[32];
     ig_audit_now_utc(now, sizeof now);
@@ -120,13 +121,11 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
     if (!ig_audit_mkdir(dir, err, err_len)) {
         return false;
     }
-    FILE *f = ig_audit_open_in(dir, "report.md", err, err_len);
-    if (f == NULL) {
+    bool ok = true;
+    if (!ig_audit_write_file(dir, "report.md", write_md, res, &ok, err, err_len)) {
         return false;
     }
-    write_md(f, res);
-    bool ok = ig_audit_close_ok(f, true);
-    f = ig_audit_open_in(dir, "findings.csv", err, err_len);
+    FILE *f = ig_audit_open_in(dir, "findings.csv", err, err_len);
     if (f == NULL) {
         return false;
     }
@@ -176,12 +175,9 @@ bool ig_audit_log_write_report(const ig_audit_log_result *res, const char *dir, 
                 (double)x->time_us * 1e-6, ig_audit_finding_class_name(x->cls), (unsigned)x->can_id, x->point,
                 x->region);
         ig_audit_json_num(f, x->speed_m_s);
-        fprintf(f, ", \"allowed_m_s\": ");
-        ig_audit_json_num(f, x->allowed_m_s);
-        fprintf(f, ", \"mass_kg\": ");
-        ig_audit_json_num(f, x->mass_kg);
-        fprintf(f, ", \"what\": ");
-        ig_audit_json_str(f, x->what);
+        ig_audit_json_key_num(f, "allowed_m_s", x->allowed_m_s);
+        ig_audit_json_key_num(f, "mass_kg", x->mass_kg);
+        ig_audit_json_key_str(f, "what", x->what);
         fprintf(f, "}");
     }
     fprintf(f, "\n  ]\n}\n");

@@ -86,6 +86,30 @@ void ig_audit_json_str(FILE *f, const char *s)
     fputc('"', f);
 }
 
+void ig_audit_json_key_num(FILE *f, const char *key, double x)
+{
+    fprintf(f, ", \"%s\": ", key);
+    ig_audit_json_num(f, x);
+}
+
+void ig_audit_json_key_str(FILE *f, const char *key, const char *s)
+{
+    fprintf(f, ", \"%s\": ", key);
+    ig_audit_json_str(f, s);
+}
+
+bool ig_audit_write_file(const char *dir, const char *name, ig_audit_write_fn write, const void *ctx, bool *ok,
+                         char *err, size_t err_len)
+{
+    FILE *f = ig_audit_open_in(dir, name, err, err_len);
+    if (f == NULL) {
+        return false;
+    }
+    write(f, ctx);
+    *ok = ig_audit_close_ok(f, *ok);
+    return true;
+}
+
 void ig_audit_now_utc(char *buf, size_t len)
 {
     time_t t = time(NULL);

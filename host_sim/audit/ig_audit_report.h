@@ -34,6 +34,20 @@ const char *ig_audit_num(char *buf, size_t len, double x, int decimals);
 void ig_audit_json_num(FILE *f, double x);
 /* A JSON string literal (quotes and escapes). */
 void ig_audit_json_str(FILE *f, const char *s);
+/* A further member of a JSON object: `, "key": ` then the value as
+ * ig_audit_json_num / ig_audit_json_str write it. key is written as is. */
+void ig_audit_json_key_num(FILE *f, const char *key, double x);
+void ig_audit_json_key_str(FILE *f, const char *key, const char *s);
+
+/* Writes one report file's content; ctx is the audit's result. */
+typedef void (*ig_audit_write_fn)(FILE *f, const void *ctx);
+
+/* Creates dir/name, fills it with write(f, ctx) and closes it. false with
+ * a message in err only if the file cannot be created (the caller stops);
+ * a write or close error clears *ok instead, so the caller can go on with
+ * its other files and still report the failure. */
+bool ig_audit_write_file(const char *dir, const char *name, ig_audit_write_fn write, const void *ctx, bool *ok,
+                         char *err, size_t err_len);
 
 /* The UTC time now, ISO 8601, for the report header. */
 void ig_audit_now_utc(char *buf, size_t len);

@@ -34,9 +34,18 @@ ig_status ig_plant_lockstep_init(ig_plant_lockstep *ls, const ig_robot_desc *rob
         return st;
     }
     if (with_monitor) {
-        st = ig_app_config_default(&ls->cfg, robot, IG_APP_PROFILE_NATIVE, (uint32_t)llround(scn->rate_hz));
+        const bool cia402 = scn->profile == IG_SCN_PROFILE_CIA402;
+        st = ig_app_config_default(&ls->cfg, robot, cia402 ? IG_APP_PROFILE_CIA402 : IG_APP_PROFILE_NATIVE,
+                                   (uint32_t)llround(scn->rate_hz));
         if (st != IG_OK) {
             return IG_E_CONFIG;
+        }
+        if (cia402) {
+            /* both ends of the bus with the same ids and scaling */
+            st = ig_plant_wire_set_cia402(&ls->wire, &ls->cfg.cia402);
+            if (st != IG_OK) {
+                return IG_E_CONFIG;
+            }
         }
         ls->cfg.bus.fd = fd;
         if (fd) {

@@ -51,7 +51,10 @@ typedef struct {
 } ig_plant_lockstep;
 
 /* Sets up bus, monitor (ig_app_config_default for the robot at the
- * scenario's rate, native profile, FD when fd) and plant. IG_E_CONFIG if
+ * scenario's rate, FD when fd) and plant. The profile is the scenario's
+ * (scn->profile: CIA402 gives both the app and the wire layer the CiA 402
+ * profile, with the app's CiA 402 configuration copied to the wire layer;
+ * NATIVE or UNSET the native one). IG_E_CONFIG if
  * the app or the plant refuse. *ls is large: give it static storage. */
 ig_status ig_plant_lockstep_init(ig_plant_lockstep *ls, const ig_robot_desc *robot, const ig_scenario *scn,
                                  const ig_plant_human *human, uint64_t seed, bool with_monitor, bool fd);

@@ -9,8 +9,10 @@
  *   ig-plant --forge spoof|crc|counter_jump --robot R --count N
  *
  * Runs the drives, the motion controller, the human and the scenario's
- * faults, exchanging native-profile frames with the monitor
- * (build/impactguard) on IFACE. Two pacings (docs/simulator.md):
+ * faults, exchanging frames with the monitor (build/impactguard, the same
+ * --profile) on IFACE: native-profile frames, or with --profile cia402 the
+ * SYNC, each drive's TPDO2 (0x6064/0x606C) and the monitor's target-velocity
+ * RPDOs (0x60FF), requests and status staying native (ig_plant_wire.h). Two pacings (docs/simulator.md):
  *   rt    cycles on absolute deadlines of the scenario's rate
  *         (clock_nanosleep); the monitor runs on its own timer;
  *   sync  bus-synchronous: the plant is the time master. Each cycle
@@ -172,11 +174,15 @@ static bool parse_ulong(const char *v, unsigned long lo, unsigned long hi, int b
     return true;
 }
 
-/* The frame that completes the monitor's clamped command of one cycle. */
-static bool is_answer(const ig_can_frame *f, uint8_t n_joints)
+/* The frame that completes the monitor's clamped command of one cycle
+ * (CiA 402: the last joint's RPDO, the monitor sends them in joint order). */
+static bool is_answer(const ig_can_frame *f, const ig_plant_wire *w, uint8_t n_joints)
 {
     if ((f->flags & (IG_CAN_FLAG_ERR | IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR)) != 0u) {
         return false;
+    }
+    if (w->profile == IG_SCN_PROFILE_CIA402) {
+        return f->id == (uint32_t)w->cia402.joint[n_joints - 1u].rpdo_id;
     }
     uint32_t last_group = (uint32_t)((n_joints + IG_NATIVE_JOINTS_PER_GROUP - 1u) / IG_NATIVE_JOINTS_PER_GROUP) - 1u;
     return f->id == IG_NATIVE_ID_VEL_CLAMPED_FD || f->id == IG_NATIVE_ID_VEL_CLAMPED_BASE + last_group;
@@ -372,10 +378,18 @@ int main(int argc, char **argv)
     }
     ig_status ws = ig_plant_wire_init(&g_wire, g_scn.profile, fd, robot->n_joints);
     if (ws != IG_OK) {
-        fprintf(stderr, "ig-plant: --profile: %s\n",
-                ws == IG_E_UNSUPPORTED ? "cia402 is not implemented in ig-plant yet (use native)"
-                                       : "cannot set up the wire layer");
+        fprintf(stderr, "ig-plant: --profile: cannot set up the wire layer\n");
         return 2;
+    }
+    if (g_wire.profile == IG_SCN_PROFILE_CIA402) {
+        /* --sync-id in both pacings; bus-synchronous pacing sends the SYNC
+         * itself, after the cycle's data (below), so the wire layer does not */
+        g_wire.cia402.sync_id = (uint16_t)sync_id;
+        g_wire.send_sync = !sync;
+        if (ig_cia402_config_check(&g_wire.cia402) != IG_OK) {
+            fprintf(stderr, "ig-plant: --sync-id: 0x%03lx collides with a PDO id or NMT\n", sync_id);
+            return 2;
+        }
     }
     for (uint8_t i = 0; i < g_scn.n_faults; i++) {
         if (g_scn.faults[i].kind == IG_FAULT_STALL_MONITOR && monitor_pid == 0) {
@@ -557,8 +571,12 @@ int main(int argc, char **argv)
         if (in_ext && ext_replace_state) {
             size_t keep = 0;
             for (size_t i = 0; i < n; i++) {
-                if (out[i].id != IG_NATIVE_ID_JOINT_STATES_FD &&
-                    !(out[i].id >= IG_NATIVE_ID_JOINT_STATE_BASE && out[i].id < IG_NATIVE_ID_JOINT_STATES_FD)) {
+                bool state_frame = out[i].id == IG_NATIVE_ID_JOINT_STATES_FD ||
+                                   (out[i].id >= IG_NATIVE_ID_JOINT_STATE_BASE && out[i].id < IG_NATIVE_ID_JOINT_STATES_FD);
+                for (uint8_t j = 0; g_wire.profile == IG_SCN_PROFILE_CIA402 && j < g_wire.cia402.n_joints; j++) {
+                    state_frame = state_frame || out[i].id == (uint32_t)g_wire.cia402.joint[j].tpdo_id;
+                }
+                if (!state_frame) {
                     out[keep++] = out[i];
                 }
             }
@@ -620,7 +638,7 @@ int main(int argc, char **argv)
                     if ((in[i].flags & IG_CAN_FLAG_ERR) != 0u) {
                         continue;
                     }
-                    if (is_answer(&in[i], robot->n_joints)) {
+                    if (is_answer(&in[i], &g_wire, robot->n_joints)) {
                         pending = pending > 0u ? pending - 1u : 0u;
                         silent = false;
                     }

@@ -9,12 +9,19 @@ ig_status ig_plant_wire_init(ig_plant_wire *w, ig_scn_profile profile, bool fd, 
     if (w == NULL || n_joints == 0u || n_joints > IG_MAX_JOINTS) {
         return IG_E_ARG;
     }
-    if (profile == IG_SCN_PROFILE_CIA402) {
-        return IG_E_UNSUPPORTED;
-    }
     memset(w, 0, sizeof *w);
     w->fd = fd;
     w->n_joints = n_joints;
+    w->profile = profile == IG_SCN_PROFILE_CIA402 ? IG_SCN_PROFILE_CIA402 : IG_SCN_PROFILE_NATIVE;
+    w->send_sync = true;
+    if (w->profile == IG_SCN_PROFILE_CIA402) {
+        ig_status cs = ig_cia402_config_default(&w->cia402, n_joints, IG_PLANT_WIRE_CIA402_FIRST_NODE,
+                                                IG_PLANT_WIRE_CIA402_COUNTS_PER_RAD,
+                                                IG_PLANT_WIRE_CIA402_VEL_UNITS_PER_RAD_S);
+        if (cs != IG_OK) {
+            return cs;
+        }
+    }
     ig_native_tx_init(&w->tx);
     ig_native_tx_init(&w->spoof_tx);
     /* the drives accept any forward step of the counter (they only need
@@ -22,8 +29,46 @@ ig_status ig_plant_wire_init(ig_plant_wire *w, ig_scn_profile profile, bool fd, 
     return ig_native_rx_init(&w->rx, 14u);
 }
 
-static ig_scn_msg msg_of(const ig_can_frame *f)
+ig_status ig_plant_wire_set_cia402(ig_plant_wire *w, const ig_cia402_config *cfg)
 {
+    if (w == NULL || cfg == NULL || w->profile != IG_SCN_PROFILE_CIA402) {
+        return IG_E_ARG;
+    }
+    if (ig_cia402_config_check(cfg) != IG_OK || cfg->n_joints != w->n_joints) {
+        return IG_E_CONFIG;
+    }
+    w->cia402 = *cfg;
+    return IG_OK;
+}
+
+static bool is_cia402(const ig_plant_wire *w)
+{
+    return w->profile == IG_SCN_PROFILE_CIA402;
+}
+
+/* CIA402: the joint whose TPDO (tpdo true) or RPDO the frame's id is, or -1. */
+static int pdo_joint(const ig_plant_wire *w, const ig_can_frame *f, bool tpdo)
+{
+    if (!is_cia402(w) || (f->flags & (IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR | IG_CAN_FLAG_ERR)) != 0u) {
+        return -1;
+    }
+    for (uint8_t j = 0; j < w->cia402.n_joints; j++) {
+        uint16_t id = tpdo ? w->cia402.joint[j].tpdo_id : w->cia402.joint[j].rpdo_id;
+        if (f->id == (uint32_t)id) {
+            return (int)j;
+        }
+    }
+    return -1;
+}
+
+static ig_scn_msg msg_of(const ig_plant_wire *w, const ig_can_frame *f)
+{
+    if (pdo_joint(w, f, true) >= 0) {
+        return IG_SCN_MSG_STATE;
+    }
+    if (pdo_joint(w, f, false) >= 0) {
+        return IG_SCN_MSG_CLAMPED;
+    }
     switch (ig_native_identify(f, NULL)) {
     case IG_NATIVE_MSG_JOINT_STATE:
     case IG_NATIVE_MSG_JOINT_STATES_FD:
@@ -53,28 +98,37 @@ static void push_delayed(ig_plant_wire *w, const ig_can_frame *f, double release
     }
 }
 
+/* Whether fault f (may be NULL) acts on a frame of PDO joint pj (-1: not
+ * a PDO, every active fault acts). */
+static bool hits(const ig_scn_fault *f, int pj)
+{
+    return f != NULL && (pj < 0 || f->joint < 0 || (int)f->joint == pj);
+}
+
 /* Applies drop/delay/duplicate/reorder to one frame going one way.
  * Returns the number of frames (0..2) to pass on now, in out[]. */
 static size_t frame_faults(ig_plant_wire *w, const ig_plant *p, const ig_can_frame *f, double t_s, bool inbound,
                            ig_can_frame out[2])
 {
-    ig_scn_msg m = msg_of(f);
+    ig_scn_msg m = msg_of(w, f);
     if (m == IG_SCN_MSG_ANY) {
         out[0] = *f;
         return 1;
     }
-    if (ig_plant_fault_active(p, IG_FAULT_DROP, m, t_s) != NULL) {
+    /* CIA402: a fault with `joint J` acts on that drive's PDO only */
+    int pj = pdo_joint(w, f, m == IG_SCN_MSG_STATE);
+    if (hits(ig_plant_fault_active(p, IG_FAULT_DROP, m, t_s), pj)) {
         w->frames_dropped++;
         return 0;
     }
     const ig_scn_fault *d = ig_plant_fault_active(p, IG_FAULT_DELAY, m, t_s);
-    if (d != NULL) {
+    if (hits(d, pj)) {
         w->frames_delayed++;
         push_delayed(w, f, t_s + d->delay_ms * 1e-3, inbound);
         return 0;
     }
     int dir = inbound ? 1 : 0;
-    if (ig_plant_fault_active(p, IG_FAULT_REORDER, m, t_s) != NULL) {
+    if (hits(ig_plant_fault_active(p, IG_FAULT_REORDER, m, t_s), pj)) {
         if (!w->hold_valid[dir][m]) {
             w->hold[dir][m] = *f;
             w->hold_valid[dir][m] = true;
@@ -92,7 +146,7 @@ static size_t frame_faults(ig_plant_wire *w, const ig_plant *p, const ig_can_fra
         w->hold_valid[dir][m] = false;
         return n;
     }
-    if (ig_plant_fault_active(p, IG_FAULT_DUPLICATE, m, t_s) != NULL) {
+    if (hits(ig_plant_fault_active(p, IG_FAULT_DUPLICATE, m, t_s), pj)) {
         w->frames_duplicated++;
         out[n++] = *f;
     }
@@ -132,7 +186,7 @@ static void counter_jumps(ig_plant_wire *w, const ig_plant *p, double t_s)
             if (slot < 0) {
                 continue;
             }
-            ig_scn_msg m = msg_of(&probe);
+            ig_scn_msg m = msg_of(w, &probe);
             if (m == IG_SCN_MSG_CLAMPED || m == IG_SCN_MSG_ANY) {
                 continue; /* not the plant's frames */
             }
@@ -159,7 +213,26 @@ size_t ig_plant_wire_encode(ig_plant_wire *w, const ig_plant *p, const ig_plant_
     /* joint states; NaN cannot be carried by the fixed-point fields, so the
      * plant's NaN fault is sent as the one thing a broken encoder can put
      * there: a value the decoder must refuse (out of range) */
-    if (w->fd) {
+    if (is_cia402(w)) {
+        /* the SYNC master's cycle start, then the drives' synchronous TPDOs */
+        if (w->send_sync && ig_cia402_encode_sync(&w->cia402, w->sync_counter, &raw[nraw]) == IG_OK) {
+            nraw++;
+        }
+        for (uint8_t j = 0; j < n; j++) {
+            int32_t pc = INT32_MAX;
+            int32_t vu = INT32_MAX;
+            if (ig_cia402_to_counts(&w->cia402.joint[j], tx->q_meas[j], tx->dq_meas[j], &pc, &vu) != IG_OK) {
+                /* NaN or beyond INTEGER32: a value the decoder must refuse */
+                pc = INT32_MAX;
+                vu = INT32_MAX;
+            }
+            if (ig_cia402_encode_tpdo(&w->cia402, j, pc, vu, &raw[nraw]) == IG_OK) {
+                nraw++;
+            } else {
+                w->decode_errors++;
+            }
+        }
+    } else if (w->fd) {
         ig_native_joint_states js;
         memset(&js, 0, sizeof js);
         js.cycle_tag = w->cycle_tag;
@@ -270,8 +343,9 @@ size_t ig_plant_wire_encode(ig_plant_wire *w, const ig_plant *p, const ig_plant_
     }
     w->n_delayed = keep;
     for (size_t i = 0; i < nraw; i++) {
-        ig_scn_msg m = msg_of(&raw[i]);
-        if (ig_plant_fault_active(p, IG_FAULT_CRC, m, t_s) != NULL) {
+        ig_scn_msg m = msg_of(w, &raw[i]);
+        /* PDOs carry no CRC: the crc fault acts on native frames only */
+        if (pdo_joint(w, &raw[i], true) < 0 && ig_plant_fault_active(p, IG_FAULT_CRC, m, t_s) != NULL) {
             raw[i].data[0] ^= 0x01u;
         }
         ig_can_frame two[2];
@@ -286,6 +360,22 @@ size_t ig_plant_wire_encode(ig_plant_wire *w, const ig_plant *p, const ig_plant_
 
 static void decode_inbound(ig_plant_wire *w, const ig_can_frame *f, double t_s)
 {
+    if (is_cia402(w)) {
+        uint8_t j = 0;
+        float dq = 0.0f;
+        ig_status cs = ig_cia402_decode_target_velocity(&w->cia402, f, &j, &dq);
+        if (cs == IG_OK && j < w->n_joints) {
+            w->frames_in++;
+            w->dq_clamped[j] = (double)dq;
+            w->rpdo_new[j] = true;
+            return;
+        }
+        if (cs != IG_E_UNSUPPORTED) {
+            w->decode_errors++;
+            return;
+        }
+        /* not an RPDO: status, diagnostics and acks stay native */
+    }
     ig_native_msg m;
     ig_status st = ig_native_decode(&w->rx, f, &m);
     if (st == IG_NATIVE_NOT_MINE) {
@@ -377,7 +467,15 @@ void ig_plant_wire_take_rx(ig_plant_wire *w, ig_plant_rx *rx)
 {
     memset(rx, 0, sizeof *rx);
     bool complete = w->clamped_fd_new;
-    if (!complete) {
+    if (is_cia402(w)) {
+        complete = true;
+        for (uint8_t j = 0; j < w->n_joints; j++) {
+            complete = complete && w->rpdo_new[j];
+        }
+        if (complete) {
+            memset(w->rpdo_new, 0, sizeof w->rpdo_new);
+        }
+    } else if (!complete) {
         uint8_t groups = (uint8_t)((w->n_joints + IG_NATIVE_JOINTS_PER_GROUP - 1u) / IG_NATIVE_JOINTS_PER_GROUP);
         complete = true;
         for (uint8_t g = 0; g < groups; g++) {

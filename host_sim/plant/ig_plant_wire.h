@@ -15,8 +15,25 @@
  *   spoof         an extra VEL_REQUEST stream from another node (its own
  *                 alive counters, 3 rad/s on every joint) interleaves with
  *                 the controller's;
- * The CiA 402 profile is not implemented in the wire layer yet
- * (ig_plant_wire_init returns IG_E_UNSUPPORTED). */
+ *
+ * CiA 402 profile (firmware/protocol/ig_cia402.h; how the monitor consumes
+ * it: firmware/app/ig_app.h, IG_APP_PROFILE_CIA402): per cycle the plant,
+ * acting as the CANopen SYNC master, sends the SYNC (first, unless the
+ * harness sends it itself: send_sync false), then each drive's TPDO2
+ * (0x6064 position actual value, 0x606C velocity actual value, INTEGER32,
+ * scaled with the joint's counts_per_rad / vel_units_per_rad_s, to nearest),
+ * then the motion controller's requests in the native VEL_REQUEST frames
+ * (ig_app keeps requests, config requests and resets native in CiA 402
+ * mode). From the monitor it takes the target-velocity RPDOs (0x60FF) of
+ * every joint as the clamped command and the native STATUS as before.
+ * Differences from native under faults:
+ *   nan / an unencodable value: both fields INT32_MAX, which the decoder
+ *     refuses (velocity beyond vel_abs_max_rad_s): what a broken encoder
+ *     can put on a bus without E2E;
+ *   drop/delay/duplicate/reorder with `joint J` act on that drive's TPDO
+ *     (msg state) or RPDO (msg clamped) only; without, on every drive's;
+ *   crc acts on the native frames only (PDOs carry no CRC);
+ *   the SYNC is not subject to frame faults. */
 #ifndef IG_PLANT_WIRE_H
 #define IG_PLANT_WIRE_H
 
@@ -24,12 +41,19 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firmware/protocol/ig_cia402.h"
 #include "firmware/protocol/ig_native.h"
 #include "hal/ig_can_frame.h"
 #include "host_sim/plant/ig_plant.h"
 
 #define IG_PLANT_WIRE_DELAY_SLOTS 256u
 #define IG_PLANT_WIRE_MAX_OUT 64u
+/* The CiA 402 scaling ig_app_config_default gives every joint
+ * (firmware/app/ig_app.c: ig_cia402_config_default(..., 1, 10000, 10000));
+ * tests/integration/test_plant_cia402.c checks the two agree. */
+#define IG_PLANT_WIRE_CIA402_FIRST_NODE 1u
+#define IG_PLANT_WIRE_CIA402_COUNTS_PER_RAD 10000.0
+#define IG_PLANT_WIRE_CIA402_VEL_UNITS_PER_RAD_S 10000.0
 
 typedef struct {
     ig_can_frame f;
@@ -40,6 +64,11 @@ typedef struct {
 typedef struct {
     bool fd;
     uint8_t n_joints;
+    ig_scn_profile profile;  /* NATIVE or CIA402 (UNSET is taken as NATIVE) */
+    ig_cia402_config cia402; /* CIA402: ids and scaling, as the monitor's */
+    bool send_sync;          /* CIA402: the wire layer sends the SYNC (default true) */
+    uint8_t sync_counter;    /* CIA402: 0 = length-0 SYNC (the default) */
+    bool rpdo_new[IG_MAX_JOINTS];
     ig_native_tx tx;
     ig_native_tx spoof_tx;
     ig_native_rx rx;
@@ -68,7 +97,16 @@ typedef struct {
     uint32_t decode_errors;
 } ig_plant_wire;
 
+/* IG_E_ARG for NULL or n_joints outside 1..IG_MAX_JOINTS. CIA402: the
+ * ids and scaling of ig_app_config_default (predefined connection set,
+ * nodes 1..n, SYNC 0x080, the IG_PLANT_WIRE_CIA402_* scaling). */
 ig_status ig_plant_wire_init(ig_plant_wire *w, ig_scn_profile profile, bool fd, uint8_t n_joints);
+
+/* CIA402: use exactly the monitor's configuration (ids, scaling, SYNC id;
+ * e.g. ig_app_config.cia402). IG_E_ARG (NULL, not the CIA402 profile),
+ * IG_E_CONFIG (ig_cia402_config_check refuses it or its joint count is not
+ * the wire's). */
+ig_status ig_plant_wire_set_cia402(ig_plant_wire *w, const ig_cia402_config *cfg);
 
 /* Frames to send at time t_s for this cycle's tx (faults applied), plus
  * delayed outbound frames now due. Returns how many were written to out. */
@@ -84,7 +122,8 @@ void ig_plant_wire_poll(ig_plant_wire *w, const ig_plant *p, double t_s);
 
 /* What the drives get this cycle: a clamped command when a complete one
  * arrived since the last call (all groups of one cycle tag, or the FD
- * frame); the stop output from the latest STATUS. Ends the E2E cycle. */
+ * frame; CIA402: the RPDO of every joint); the stop output from the latest
+ * STATUS. Ends the E2E cycle. */
 void ig_plant_wire_take_rx(ig_plant_wire *w, ig_plant_rx *rx);
 
 #endif

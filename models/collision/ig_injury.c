@@ -28,7 +28,13 @@ static ig_status check_dt(double dt_s, double window_s)
     return IG_OK;
 }
 
-ig_status ig_injury_peak(const double *x, size_t n, double *peak)
+/* Which value of each sample a peak is taken over. */
+typedef enum { PEAK_OF_VALUE, PEAK_OF_NEGATIVE, PEAK_OF_MAGNITUDE } peak_of;
+
+/* The three peak functions differ only in the sample value they take and in
+ * the start value (the largest sample itself, or 0 for the one-sided and
+ * magnitude peaks, which are never negative). */
+static ig_status peak_over(const double *x, size_t n, peak_of what, double *peak)
 {
     ig_status st = check_signal(x, n);
     if (st != IG_OK) {
@@ -37,46 +43,35 @@ ig_status ig_injury_peak(const double *x, size_t n, double *peak)
     if (peak == NULL) {
         return IG_E_ARG;
     }
-    double m = x[0];
-    for (size_t i = 1; i < n; i++) {
-        m = fmax(m, x[i]);
+    double m = (what == PEAK_OF_VALUE) ? x[0] : 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double v = x[i];
+        if (what == PEAK_OF_NEGATIVE) {
+            v = -v;
+        } else if (what == PEAK_OF_MAGNITUDE) {
+            v = fabs(v);
+        } else {
+            /* the signed value itself */
+        }
+        m = fmax(m, v);
     }
     *peak = m;
     return IG_OK;
+}
+
+ig_status ig_injury_peak(const double *x, size_t n, double *peak)
+{
+    return peak_over(x, n, PEAK_OF_VALUE, peak);
 }
 
 ig_status ig_injury_peak_negative(const double *x, size_t n, double *peak)
 {
-    ig_status st = check_signal(x, n);
-    if (st != IG_OK) {
-        return st;
-    }
-    if (peak == NULL) {
-        return IG_E_ARG;
-    }
-    double m = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        m = fmax(m, -x[i]);
-    }
-    *peak = m;
-    return IG_OK;
+    return peak_over(x, n, PEAK_OF_NEGATIVE, peak);
 }
 
 ig_status ig_injury_peak_abs(const double *x, size_t n, double *peak)
 {
-    ig_status st = check_signal(x, n);
-    if (st != IG_OK) {
-        return st;
-    }
-    if (peak == NULL) {
-        return IG_E_ARG;
-    }
-    double m = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        m = fmax(m, fabs(x[i]));
-    }
-    *peak = m;
-    return IG_OK;
+    return peak_over(x, n, PEAK_OF_MAGNITUDE, peak);
 }
 
 /* prefix[i] = integral of |a| from sample 0 to sample i (trapezoid). */

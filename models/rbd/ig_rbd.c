@@ -140,6 +140,15 @@ static void rpy_to_rot_d(const double rpy[3], double r[9])
     r[8] = cp * cr;
 }
 
+#if defined(IG_REAL_DOUBLE)
+/* Defined once (in the double object); rbd's own calls keep using the static
+ * function above, so their code is unchanged. */
+void ig_rbd_rpy_to_rot_d(const double rpy_rad[3], double r[9])
+{
+    rpy_to_rot_d(rpy_rad, r);
+}
+#endif
+
 /* A rotation taking e_z to the unit vector a (Rodrigues about e_z x a). */
 static void rot_z_to_axis_d(const double a[3], double r[9])
 {

@@ -68,4 +68,14 @@
 #undef IG_TMPL_REAL
 #undef IG_TMPL_SFX
 
+/* Rotation matrix (row-major 3x3) of a URDF roll-pitch-yaw triple in rad,
+ * R = Rz(yaw) Ry(pitch) Rx(roll): the convention of
+ * ig_joint_desc.origin_rpy_rad and ig_robot_desc.flange_rpy_rad. It is the
+ * very conversion the kinematics use (double, ig_sincos_d), exported so
+ * that tools reading or writing descriptions (models/urdf) cannot drift from
+ * it. Needs finite angles, validated by the caller (ig_sincos_d returns 0
+ * for a non-finite one, which gives no rotation at all); accurate for
+ * |angle| <= 1e4 rad (ig_math.h). No float twin: descriptions are double. */
+void ig_rbd_rpy_to_rot_d(const double rpy_rad[3], double r[9]);
+
 #endif

@@ -207,25 +207,8 @@ static bool parse_vector(const char *s, double *out, size_t n)
 
 /* ---- small linear algebra (double, host) -------------------------------- */
 
-static void rot_from_rpy(const double rpy[3], double r[9])
-{
-    const double sr = sin(rpy[0]);
-    const double cr = cos(rpy[0]);
-    const double sp = sin(rpy[1]);
-    const double cp = cos(rpy[1]);
-    const double sy = sin(rpy[2]);
-    const double cy = cos(rpy[2]);
-    /* URDF: R = Rz(yaw) Ry(pitch) Rx(roll) */
-    r[0] = cy * cp;
-    r[1] = (cy * sp * sr) - (sy * cr);
-    r[2] = (cy * sp * cr) + (sy * sr);
-    r[3] = sy * cp;
-    r[4] = (sy * sp * sr) + (cy * cr);
-    r[5] = (sy * sp * cr) - (cy * sr);
-    r[6] = -sp;
-    r[7] = cp * sr;
-    r[8] = cp * cr;
-}
+/* rpy -> rotation: ig_rbd_rpy_to_rot_d (models/rbd), the kinematics' own
+ * conversion, so import and kinematics share one convention. */
 
 static void rpy_from_rot(const double r[9], double rpy[3])
 {
@@ -270,7 +253,7 @@ static xform xform_identity(void)
 static xform xform_from(const double xyz[3], const double rpy[3])
 {
     xform x;
-    rot_from_rpy(rpy, x.r);
+    ig_rbd_rpy_to_rot_d(rpy, x.r);
     memcpy(x.p, xyz, sizeof x.p);
     return x;
 }
@@ -647,7 +630,7 @@ static ig_status parse_inertial(ctx *c, uint32_t ie, body *out)
                     ev[0]);
     }
     double r[9];
-    rot_from_rpy(rpy, r);
+    ig_rbd_rpy_to_rot_d(rpy, r);
     rotate_tensor(r, t, b.i);
     memcpy(b.c, xyz, sizeof b.c);
     *out = b;

@@ -120,6 +120,41 @@ static double model_ratio(const ig_collision_params *cp, const ig_monitor_config
 /* Second pass over the log: every case that fell into a failed bucket is
  * simulated at its own mass and speed. Returns the exact violations; the
  * worst exact ratio in *worst. */
+/* q from a joint-states message (n_joints == robot->n_joints, checked by the
+ * caller), clipped into the description's range as the monitor does; false
+ * if any angle is non-finite or beyond its range by more than margin_rad. */
+static bool joint_states_to_q(const ig_robot_desc *robot, double margin_rad, const ig_native_msg *m, double q[])
+{
+    bool valid = true;
+    for (uint8_t j = 0; j < robot->n_joints; j++) {
+        const ig_joint_desc *jd = &robot->joints[j];
+        const double v = (double)m->joint_states.q_rad[j];
+        if (!isfinite(v) || v < jd->pos_min - margin_rad || v > jd->pos_max + margin_rad) {
+            valid = false;
+        }
+        q[j] = fmin(fmax(v, jd->pos_min), jd->pos_max);
+    }
+    return valid;
+}
+
+/* The payload a config ack reports as applied, into g_model (none if its
+ * mass is not positive). */
+static void apply_config_ack(const ig_native_msg *m)
+{
+    ig_inertial pl;
+    memset(&pl, 0, sizeof pl);
+    pl.mass_kg = (double)m->config_ack.applied.mass_kg;
+    for (int k = 0; k < 3; k++) {
+        pl.com_m[k] = (double)m->config_ack.applied.com_m[k];
+    }
+    if (m->config_ack.applied.has_inertia) {
+        for (int k = 0; k < 6; k++) {
+            pl.inertia_kgm2[k] = (double)m->config_ack.applied.inertia_kgm2[k];
+        }
+    }
+    (void)ig_rbd_set_payload_d(&g_model, pl.mass_kg > 0.0 ? &pl : NULL);
+}
+
 static unsigned exact_recheck(const char *path, const ig_robot_desc *robot, const ig_monitor_config *mc,
                               const ig_collision_params *cp, double allowance, double scale, bool quiet,
                               unsigned *sims, double *worst)
@@ -149,29 +184,9 @@ static unsigned exact_recheck(const char *path, const ig_robot_desc *robot, cons
         }
         if (m.kind == IG_NATIVE_MSG_JOINT_STATES_FD && m.joint_states.n_joints == robot->n_joints) {
             have = true;
-            valid = true;
-            for (uint8_t j = 0; j < robot->n_joints; j++) {
-                const ig_joint_desc *jd = &robot->joints[j];
-                const double v = (double)m.joint_states.q_rad[j];
-                if (!isfinite(v) || v < jd->pos_min - (double)mc->pos_margin_rad ||
-                    v > jd->pos_max + (double)mc->pos_margin_rad) {
-                    valid = false;
-                }
-                q[j] = fmin(fmax(v, jd->pos_min), jd->pos_max);
-            }
+            valid = joint_states_to_q(robot, (double)mc->pos_margin_rad, &m, q);
         } else if (m.kind == IG_NATIVE_MSG_CONFIG_ACK || m.kind == IG_NATIVE_MSG_CONFIG_ACK_FD) {
-            ig_inertial pl;
-            memset(&pl, 0, sizeof pl);
-            pl.mass_kg = (double)m.config_ack.applied.mass_kg;
-            for (int k = 0; k < 3; k++) {
-                pl.com_m[k] = (double)m.config_ack.applied.com_m[k];
-            }
-            if (m.config_ack.applied.has_inertia) {
-                for (int k = 0; k < 6; k++) {
-                    pl.inertia_kgm2[k] = (double)m.config_ack.applied.inertia_kgm2[k];
-                }
-            }
-            (void)ig_rbd_set_payload_d(&g_model, pl.mass_kg > 0.0 ? &pl : NULL);
+            apply_config_ack(&m);
         } else if (m.kind == IG_NATIVE_MSG_VEL_CLAMPED_FD && have && valid &&
                    ig_rbd_update_d(&g_model, q, &g_st) == IG_OK) {
             double dq[IG_MAX_JOINTS] = {0};
@@ -310,30 +325,9 @@ int main(int argc, char **argv)
             }
             have_state = true;
             answered = false;
-            state_valid = true;
-            for (uint8_t j = 0; j < n; j++) {
-                const ig_joint_desc *jd = &robot->joints[j];
-                double v = (double)m.joint_states.q_rad[j];
-                double margin = (double)mc.pos_margin_rad;
-                if (!isfinite(v) || v < jd->pos_min - margin || v > jd->pos_max + margin) {
-                    state_valid = false;
-                }
-                /* clipped into the description's range, as the monitor does */
-                q[j] = fmin(fmax(v, jd->pos_min), jd->pos_max);
-            }
+            state_valid = joint_states_to_q(robot, (double)mc.pos_margin_rad, &m, q);
         } else if (m.kind == IG_NATIVE_MSG_CONFIG_ACK || m.kind == IG_NATIVE_MSG_CONFIG_ACK_FD) {
-            ig_inertial pl;
-            memset(&pl, 0, sizeof pl);
-            pl.mass_kg = (double)m.config_ack.applied.mass_kg;
-            for (int k = 0; k < 3; k++) {
-                pl.com_m[k] = (double)m.config_ack.applied.com_m[k];
-            }
-            if (m.config_ack.applied.has_inertia) {
-                for (int k = 0; k < 6; k++) {
-                    pl.inertia_kgm2[k] = (double)m.config_ack.applied.inertia_kgm2[k];
-                }
-            }
-            (void)ig_rbd_set_payload_d(&g_model, pl.mass_kg > 0.0 ? &pl : NULL);
+            apply_config_ack(&m);
         } else if (m.kind == IG_NATIVE_MSG_VEL_CLAMPED_FD) {
             n_clamped++;
             if (!have_state) {
