@@ -35,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant_lockstep.h"
 
 #define MAX_SAMPLES 20000
@@ -437,9 +438,12 @@ int main(int argc, char **argv)
                 sleep_until(t0, s.t * pace);
             }
             int pct = (int)(100.0 * s.t / g_scn.duration_s);
-            printf("%s%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %6.0f N     %6.0f N      %6.0f N    %5.3f  %s%s",
-                   tty ? "\r" : "", s.t, pct, s.v_req, s.v_allowed, s.v_meas, s.mass, s.f_nasal, s.f_larynx,
-                   s.f_chest, s.alpha, ig_monitor_state_name(o->state), tty ? "   " : "\n");
+            char sn[16], sl[16], sc[16];
+            printf("%s%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %8s     %8s      %8s    %5.3f  %s%s",
+                   tty ? "\r" : "", s.t, pct, s.v_req, s.v_allowed, s.v_meas, s.mass,
+                   ig_plant_force_text(sn, sizeof sn, s.f_nasal), ig_plant_force_text(sl, sizeof sl, s.f_larynx),
+                   ig_plant_force_text(sc, sizeof sc, s.f_chest), s.alpha, ig_monitor_state_name(o->state),
+                   tty ? "   " : "\n");
             if (tty && k % 500u == 1u) {
                 printf("\n");
             }

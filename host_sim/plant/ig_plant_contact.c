@@ -2,6 +2,7 @@
 #include "host_sim/plant/ig_plant_contact.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 double ig_plant_region_tolerance_N(ig_region r)
@@ -59,4 +60,14 @@ bool ig_plant_contact_check(const ig_plant_human *h, const ig_robot_desc *robot,
         return true;
     }
     return false;
+}
+
+const char *ig_plant_force_text(char *buf, size_t len, double force_N)
+{
+    if (!(force_N < 6553.0)) {
+        (void)snprintf(buf, len, ">6553 N");
+    } else {
+        (void)snprintf(buf, len, "%.0f N", force_N);
+    }
+    return buf;
 }

@@ -14,6 +14,7 @@
 #define IG_PLANT_CONTACT_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "host_sim/plant/ig_plant_human.h"
@@ -47,5 +48,10 @@ bool ig_plant_contact_check(const ig_plant_human *h, const ig_robot_desc *robot,
 /* Evaluate one contact directly (used by the demo's counterfactual). */
 void ig_plant_contact_evaluate(ig_region region, ig_contact_case contact, double mass_kg, double speed_m_s,
                                ig_plant_contact_event *ev);
+
+/* Text of a predicted force for the live views: "%.0f N", or ">6553 N"
+ * (at least) when the monitor reports no bound (no direction of motion, or a
+ * value at the DIAG frame's 6553.5 N ceiling, which means "at least"). */
+const char *ig_plant_force_text(char *buf, size_t len, double force_N);
 
 #endif

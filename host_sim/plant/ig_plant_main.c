@@ -68,6 +68,7 @@
 #include <time.h>
 
 #include "hal/ig_hal.h"
+#include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant.h"
 #include "host_sim/plant/ig_plant_canio.h"
 #include "host_sim/plant/ig_plant_wire.h"
@@ -538,10 +539,12 @@ int main(int argc, char **argv)
                 if (view && k_view++ % 20u == 0u) {
                     static const char *const names[] = {"START_UP", "RUN", "SAFE_STOP", "FAULT"};
                     int pct = (int)(100.0 * t_s / g_scn.duration_s);
-                    printf("%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %6.0f N     %6.0f N      %6.0f N    %5.3f  "
+                    char sn[16], sl[16], sc[16];
+                    printf("%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %8s     %8s      %8s    %5.3f  "
                            "%s\n",
-                           t_s, pct, v_req, (double)dp->allowed_speed_m_s, v_act, (double)dp->reflected_mass_kg, fn,
-                           fl, fc, alpha, state >= 0 && state < 4 ? names[state] : "-");
+                           t_s, pct, v_req, (double)dp->allowed_speed_m_s, v_act, (double)dp->reflected_mass_kg,
+                           ig_plant_force_text(sn, sizeof sn, fn), ig_plant_force_text(sl, sizeof sl, fl),
+                           ig_plant_force_text(sc, sizeof sc, fc), alpha, state >= 0 && state < 4 ? names[state] : "-");
                     fflush(stdout);
                 }
             }
