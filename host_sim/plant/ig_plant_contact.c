@@ -1,23 +1,11 @@
 /* ig_plant_contact: see the header. */
 #include "host_sim/plant/ig_plant_contact.h"
 
+#include "models/collision/ig_collision_cli.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-double ig_plant_region_tolerance_N(ig_region r)
-{
-    switch (r) {
-    case IG_REGION_FRONTAL:
-        return IG_TOL_FRONTAL_FORCE_N;
-    case IG_REGION_NASAL:
-        return IG_TOL_NASAL_FORCE_N;
-    case IG_REGION_LARYNX:
-        return IG_TOL_LARYNX_FORCE_N;
-    default:
-        return IG_TOL_CHEST_FORCE_N;
-    }
-}
 
 void ig_plant_contact_evaluate(ig_region region, ig_contact_case contact, double mass_kg, double speed_m_s,
                                ig_plant_contact_event *ev)
@@ -26,7 +14,7 @@ void ig_plant_contact_evaluate(ig_region region, ig_contact_case contact, double
     ev->contact = contact;
     ev->mass_kg = mass_kg;
     ev->speed_m_s = speed_m_s;
-    ev->tolerance_N = ig_plant_region_tolerance_N(region);
+    ev->tolerance_N = ig_collision_force_tolerance_N(region);
     ev->tolerance_mm = (region == IG_REGION_CHEST) ? IG_TOL_CHEST_DEFLECTION_MM : 0.0;
     memset(&ev->ind, 0, sizeof ev->ind);
     /* the model's input range: a heavier mass is clipped to its maximum

@@ -36,9 +36,6 @@ typedef struct {
     bool within_tolerance;     /* model ran and peak force (and chest CC) within tolerance */
 } ig_plant_contact_event;
 
-/* Tolerance of a region (N), from models/core/ig_body.h. */
-double ig_plant_region_tolerance_N(ig_region r);
-
 /* Checks every point of st (valid) against the human at true joint
  * velocities dq; if one touches and no contact happened yet, evaluates and
  * fills *ev (happened = true). Returns true on the cycle a contact begins. */
