@@ -33,12 +33,14 @@ INC      := -I.
 # -fno-math-errno lets __builtin_sqrt{,f} become one instruction everywhere.
 COMMON   := $(CSTD) $(WARN) $(INC) -fno-math-errno -g
 HOST_CFLAGS := $(COMMON) -O2 -D_DEFAULT_SOURCE
-ASAN_CFLAGS := $(COMMON) -O1 -D_DEFAULT_SOURCE -fsanitize=address,undefined \
-               -fno-sanitize-recover=all -fno-omit-frame-pointer --coverage
+# float-cast-overflow is not part of gcc's "undefined"; unset locals are filled
+# with a pattern (a NaN as a double) so a use of one is caught, not silent.
+ASAN_CFLAGS := $(COMMON) -O1 -D_DEFAULT_SOURCE -fsanitize=address,undefined,float-cast-overflow \
+               -fno-sanitize-recover=all -fno-omit-frame-pointer -ftrivial-auto-var-init=pattern --coverage
 FUZZ_CFLAGS := $(COMMON) -O1 -D_DEFAULT_SOURCE -fsanitize=fuzzer-no-link,address,undefined \
-               -Wno-unused-command-line-argument
+               -fno-sanitize-recover=all -ftrivial-auto-var-init=pattern -Wno-unused-command-line-argument
 HOST_LDLIBS := -lm
-ASAN_LDFLAGS := -fsanitize=address,undefined --coverage
+ASAN_LDFLAGS := -fsanitize=address,undefined,float-cast-overflow --coverage
 FUZZ_LDFLAGS := -fsanitize=fuzzer,address,undefined
 
 # Freestanding gate flags: what the firmware is held to.
@@ -156,9 +158,12 @@ check: gate-objs
 bench: all firmware-if-any
 	@scripts/run_bench.sh $(BENCH_CMDS)
 
+# every target for FUZZ_SECONDS (default 60) on a corpus kept in build/fuzz/corpus;
+# each prints "fuzz: NAME executions N findings K"; any sanitizer finding is fatal
 fuzz: fuzz-bins
-	@set -e; for t in $(FUZZ_TARGETS); do mkdir -p build/fuzz/corpus/$$t; \
-	  build/fuzz/bin/fuzz_$$t -max_total_time=$${FUZZ_SECONDS:-60} build/fuzz/corpus/$$t tests/fuzz/corpus/$$t; done
+	@set -e; for t in $(FUZZ_TARGETS); do \
+	  FUZZ_SMOKE_SECONDS=$${FUZZ_SECONDS:-60} FUZZ_SMOKE_KEEP=1 FUZZ_SMOKE_WORK=build/fuzz/corpus/$$t \
+	  tests/fuzz/run_fuzz_smoke.sh $$t; done
 
 .PHONY: firmware-if-any
 firmware-if-any: $(if $(FIRMWARE_TARGETS),firmware)

@@ -6,6 +6,10 @@
 # Environment (from the Makefile): TEST_SCRIPTS, FUZZ_TARGETS, FS_SRCS.
 set -uo pipefail
 cd "$(dirname "$0")/.."
+# every sanitizer finding ends the run that made it (the builds also use
+# -fno-sanitize-recover=all); the options reach every suite and its children
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 LOGDIR=build/test-logs
 rm -rf "$LOGDIR"
 mkdir -p "$LOGDIR"

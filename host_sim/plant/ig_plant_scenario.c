@@ -118,7 +118,9 @@ static ig_status step_options(parser *p, int from, ig_scn_step *st, bool cart)
             if (r == IG_OK && v != floor(v)) {
                 r = fail(p, IG_E_RANGE, "point", "%g is not a whole number", v);
             }
-            st->point = (uint8_t)v;
+            if (r == IG_OK) { /* v is unset when num() refused it */
+                st->point = (uint8_t)v;
+            }
         } else {
             return fail(p, IG_E_FORMAT, k, "unknown option (expected speed, accel, timeout_s%s)",
                         cart ? ", point" : "");
@@ -222,7 +224,9 @@ static ig_status parse_fault(parser *p, ig_scenario *s)
                 if (r == IG_OK && v != floor(v)) {
                     r = fail(p, IG_E_RANGE, "joint", "%g is not a whole number", v);
                 }
-                f.joint = (int8_t)v;
+                if (r == IG_OK) { /* v is unset when num() refused it */
+                    f.joint = (int8_t)v;
+                }
             }
         } else {
             return fail(p, IG_E_FORMAT, k, "unknown option (expected at, for, msg, joint, delay_ms, value)");
@@ -280,8 +284,10 @@ static ig_status parse_line(parser *p, ig_scenario *s)
         if (r == IG_OK && v != floor(v)) {
             return fail(p, IG_E_RANGE, "seed", "%g is not a whole number", v);
         }
-        s->seed = (uint64_t)v;
-        s->has_seed = true;
+        if (r == IG_OK) { /* v is unset when num() refused it */
+            s->seed = (uint64_t)v;
+            s->has_seed = true;
+        }
     } else if (strcmp(kw, "start") == 0) {
         int n = p->ntok - 1;
         if (n < 1 || n > IG_SCN_MAX_JOINTS) {

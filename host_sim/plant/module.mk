@@ -5,7 +5,7 @@ PLANT_LIB_SRCS := $(addprefix host_sim/plant/,ig_plant_rng.c ig_plant_scenario.c
                   ig_plant_human.c ig_plant_motion.c ig_plant_contact.c ig_plant.c ig_plant_wire.c ig_plant_canio.c \
                   ig_plant_lockstep.c)
 HOST_SRCS += $(PLANT_LIB_SRCS)
-FUZZ_TARGETS += scenario
+FUZZ_TARGETS += scenario human
 
 # build/ig-plant (over SocketCAN) and build/ig-demo (in-process lockstep).
 # Explicit rules: the root Makefile defines host_program after the includes.

@@ -4,7 +4,12 @@
 # 1. If vcan0 already exists and is up on this machine, CMD runs directly.
 # 2. Else, if this kernel can create a vcan (modprobe vcan; ip link add), it
 #    creates vcan0 (mtu 72, CAN FD), runs CMD, and deletes vcan0 afterwards.
-# 3. Else it boots the user-mode Linux kernel (linux.uml) with the host
+# 3. Else, if qemu-system-x86_64 and a Debian kernel (linux-image-amd64) are
+#    installed, it boots that kernel under qemu (TCG; no KVM needed) with an
+#    initramfs built at run time that mounts the host's / over 9p, chroots
+#    into it, brings vcan0 up and runs CMD (tests/hil/vcan_qemu.sh). System
+#    calls cost microseconds there, so the real-time pacing can run.
+# 4. Else it boots the user-mode Linux kernel (linux.uml) with the host
 #    filesystem as root (hostfs), loads can, can-raw, can-dev and vcan from
 #    /usr/lib/uml/modules/<version>/, brings vcan0 up, runs CMD there in the
 #    same working directory with the same environment, and powers off.
@@ -15,14 +20,15 @@
 # saying why and returns 125; a boot that does not complete returns 124/125.
 #
 # Environment:
-#   WITH_VCAN_MODE=auto|host|uml   force a path (default auto)
+#   WITH_VCAN_MODE=auto|host|qemu|uml   force a path (default auto)
 #   WITH_VCAN_TIMEOUT=SECONDS      limit for the whole run (default 1800)
-#   WITH_VCAN_MEM=256M             UML memory
+#   WITH_VCAN_MEM=256M             UML/qemu guest memory (qemu default 512M)
+#   WITH_VCAN_SMP=2                qemu guest vCPUs
 #   WITH_VCAN_VERBOSE=1            print the UML console log as well
 #   WITH_VCAN_STREAM=1             UML: show CMD's stdout while it runs (through
 #                                  the UML console, which the host reads at once;
 #                                  files on hostfs are written back late)
-# Inside CMD, WITH_VCAN_ENV is "host" or "uml" (which path was taken).
+# Inside CMD, WITH_VCAN_ENV is "host", "qemu" or "uml" (which path was taken).
 set -u
 
 me="with_vcan.sh"
@@ -33,8 +39,8 @@ fi
 mode="${WITH_VCAN_MODE:-auto}"
 tmo="${WITH_VCAN_TIMEOUT:-1800}"
 mem="${WITH_VCAN_MEM:-256M}"
-case "$mode" in auto | host | uml) ;; *)
-    echo "$me: WITH_VCAN_MODE must be auto, host or uml (got '$mode')" >&2
+case "$mode" in auto | host | qemu | uml) ;; *)
+    echo "$me: WITH_VCAN_MODE must be auto, host, qemu or uml (got '$mode')" >&2
     exit 2
     ;;
 esac
@@ -61,7 +67,7 @@ try_host() {
     fi
     return 1
 }
-if [ "$mode" != uml ]; then
+if [ "$mode" = auto ] || [ "$mode" = host ]; then
     try_host "$@"
     if [ "$mode" = host ]; then
         echo "$me: WITH_VCAN_MODE=host but this kernel has no usable vcan (modprobe vcan / ip link add failed)" >&2
@@ -69,7 +75,23 @@ if [ "$mode" != uml ]; then
     fi
 fi
 
-# ---- 3: user-mode Linux ---------------------------------------------------
+# ---- 3: Debian's kernel under qemu -------------------------------------------
+qemu_ready() {
+    command -v qemu-system-x86_64 >/dev/null 2>&1 || return 1
+    local k
+    for k in /boot/vmlinuz-*; do
+        [ -r "$k" ] && [ -f "/lib/modules/${k#/boot/vmlinuz-}/modules.dep" ] &&
+            grep -q 'drivers/net/can/vcan\.ko' "/lib/modules/${k#/boot/vmlinuz-}/modules.dep" && return 0
+    done
+    return 1
+}
+if [ "$mode" = qemu ] || { [ "$mode" = auto ] && qemu_ready; }; then
+    [ "$mode" = auto ] || qemu_ready ||
+        echo "$me: WITH_VCAN_MODE=qemu: qemu-system-x86_64 or a readable /boot/vmlinuz-* with vcan modules is missing (apt-get install qemu-system-x86 linux-image-amd64)" >&2
+    WITH_VCAN_MEM="${WITH_VCAN_MEM:-512M}" exec "$(dirname "$0")/vcan_qemu.sh" "$@"
+fi
+
+# ---- 4: user-mode Linux (fallback) ---------------------------------------------------
 uml="$(command -v linux.uml || true)"
 if [ -z "$uml" ] && [ -x /usr/bin/linux.uml ]; then uml=/usr/bin/linux.uml; fi
 if [ -z "$uml" ]; then

@@ -151,6 +151,25 @@ static void test_limits(void)
     IG_CHECK_EQ_INT(small[7], '\0');
 }
 
+/* A value num() refuses must not be used: "seed" once converted the
+ * unset value of its failed parse to an integer (undefined behaviour; the
+ * asan build fills unset locals with a NaN pattern and traps the cast). Each
+ * refused seed is an error naming the field, and the previous scenario in
+ * *out is left as it was. */
+static void test_refused_seed_not_used(void)
+{
+    static const char *const bad[] = {"seed 1e300\n", "seed -1\n", "seed 4294967296\n", "seed nan\n",
+                                      "seed x\n", "seed\n", "seed inf\n"};
+    IG_CHECK_EQ_INT(parse("seed 7\n"), IG_OK);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        ig_status r = parse(bad[i]);
+        IG_CHECK_MSG(r == IG_E_RANGE || r == IG_E_FORMAT, bad[i]);
+        IG_CHECK_MSG(strstr(err, "field 'seed'") != NULL, err);
+        IG_CHECK(scn.has_seed);
+        IG_CHECK_EQ_U(scn.seed, 7u);
+    }
+}
+
 static void test_load_missing(void)
 {
     IG_CHECK_EQ_INT(ig_scenario_load("/nonexistent/x.scn", &scn, err, sizeof err), IG_E_IO);
@@ -208,6 +227,7 @@ int main(int argc, char **argv)
     IG_RUN(test_defaults);
     IG_RUN(test_errors);
     IG_RUN(test_limits);
+    IG_RUN(test_refused_seed_not_used);
     IG_RUN(test_load_missing);
     IG_RUN(test_human);
     return ig_test_finish();
