@@ -83,16 +83,21 @@ TEST_SRCS := $(sort $(wildcard tests/unit/*.c tests/property/*.c tests/integrati
 HOST_TESTS := $(TEST_SRCS:%.c=build/host/%)
 ASAN_TESTS := $(TEST_SRCS:%.c=build/asan/%)
 
+# VARIANT_RULES name,compiler,flags[,stamp]: with a 4th argument the objects
+# also depend on build/NAME/.flags, rewritten only when the compiler or flags
+# change (so a flags change rebuilds that variant, not a stale mix).
 define VARIANT_RULES
-build/$(1)/obj/%.o: %.c
+build/$(1)/obj/%.o: %.c $(if $(4),build/$(1)/.flags)
 	@mkdir -p $$(@D)
 	$(2) $(3) -MMD -MP -c $$< -o $$@
-build/$(1)/objf/%.o: %.c
+build/$(1)/objf/%.o: %.c $(if $(4),build/$(1)/.flags)
 	@mkdir -p $$(@D)
 	$(2) $(3) -DIG_REAL_FLOAT=1 -MMD -MP -c $$< -o $$@
-build/$(1)/objd/%.o: %.c
+build/$(1)/objd/%.o: %.c $(if $(4),build/$(1)/.flags)
 	@mkdir -p $$(@D)
 	$(2) $(3) -DIG_REAL_DOUBLE=1 -MMD -MP -c $$< -o $$@
+$(if $(4),build/$(1)/.flags: FORCE
+	@mkdir -p $$(@D); echo '$(2) $(3)' | cmp -s - $$@ || echo '$(2) $(3)' >$$@)
 build/$(1)/lib/libig.a: $$(call lib_objs,$(1))
 	@mkdir -p $$(@D)
 	@t=$$@.tmp.$$$$$$$$; rm -f $$$$t && ar rcs $$$$t $$^ && mv -f $$$$t $$@
@@ -101,8 +106,10 @@ build/$(1)/lib/libig_tables.a: $$(call table_objs,$(1))
 	@t=$$@.tmp.$$$$$$$$; rm -f $$$$t && ar rcs $$$$t $$^ && mv -f $$$$t $$@
 endef
 $(eval $(call VARIANT_RULES,host,$(CC),$(HOST_CFLAGS)))
-$(eval $(call VARIANT_RULES,asan,$(CC),$(ASAN_CFLAGS)))
-$(eval $(call VARIANT_RULES,fuzz,$(CLANG),$(FUZZ_CFLAGS)))
+$(eval $(call VARIANT_RULES,asan,$(CC),$(ASAN_CFLAGS),stamp))
+$(eval $(call VARIANT_RULES,fuzz,$(CLANG),$(FUZZ_CFLAGS),stamp))
+.PHONY: FORCE
+FORCE:
 
 LIBS_host := build/host/lib/libig_tables.a build/host/lib/libig.a
 LIBS_asan := build/asan/lib/libig_tables.a build/asan/lib/libig.a
@@ -117,13 +124,13 @@ $(eval $(call host_program,ig-sim,$(IG_SIM_SRCS)))
 build/host/tests/%: tests/%.c $(HARNESS_SRCS:%.c=build/host/obj/%.o) $(LIBS_host)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) -o $@ $< $(HARNESS_SRCS:%.c=build/host/obj/%.o) $(LIBS_host) $(LIBS_host) $(HOST_LDLIBS) -lpthread
-build/asan/tests/%: tests/%.c $(HARNESS_SRCS:%.c=build/asan/obj/%.o) $(LIBS_asan)
+build/asan/tests/%: tests/%.c $(HARNESS_SRCS:%.c=build/asan/obj/%.o) $(LIBS_asan) build/asan/.flags
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFLAGS) -o $@ $< $(HARNESS_SRCS:%.c=build/asan/obj/%.o) $(LIBS_asan) $(LIBS_asan) $(HOST_LDLIBS) -lpthread $(ASAN_LDFLAGS)
 
 # ---- fuzz targets -------------------------------------------------------
 FUZZ_BINS := $(FUZZ_TARGETS:%=build/fuzz/bin/fuzz_%)
-build/fuzz/bin/fuzz_%: tests/fuzz/fuzz_%.c $(LIBS_fuzz)
+build/fuzz/bin/fuzz_%: tests/fuzz/fuzz_%.c $(LIBS_fuzz) build/fuzz/.flags
 	@mkdir -p $(@D)
 	$(CLANG) $(FUZZ_CFLAGS) $(FUZZ_LDFLAGS) -o $@ $< $(LIBS_fuzz) $(LIBS_fuzz) $(HOST_LDLIBS)
 

@@ -16,6 +16,7 @@
 #include "firmware/targets/linux/ig_config_file.h"
 #include "host_sim/audit/ig_audit_design.h"
 #include "host_sim/audit/ig_audit_log.h"
+#include "host_sim/audit/ig_audit_report.h"
 
 static void usage(FILE *f)
 {
@@ -129,11 +130,13 @@ static int cmd_design(int argc, char **argv)
     ig_status st = ig_audit_design_run(&o, &res, err, sizeof err);
     if (st != IG_OK) {
         fprintf(stderr, "ig-audit design: %s\n", err);
+        (void)ig_audit_withdraw(out, "ig-audit design", err);
         ig_audit_design_free(&res);
         return 2;
     }
     if (!ig_audit_design_write_report(&res, out, err, sizeof err)) {
         fprintf(stderr, "ig-audit design: %s\n", err);
+        (void)ig_audit_withdraw(out, "ig-audit design", err);
         ig_audit_design_free(&res);
         return 2;
     }
@@ -221,24 +224,29 @@ static int cmd_log(int argc, char **argv)
     char err[512];
     if ((config != NULL) && (ig_config_load_file(config, &ts, err, sizeof err) != IG_OK)) {
         fprintf(stderr, "ig-audit log: %s\n", err);
+        (void)ig_audit_withdraw(out, "ig-audit log", err);
         return 2;
     }
     o.app = ts.app;
     FILE *fp = fopen(file, "r");
     if (fp == NULL) {
         fprintf(stderr, "ig-audit log: %s: cannot open (%s)\n", file, strerror(errno));
+        (void)ig_audit_withdraw(out, "ig-audit log", "the log cannot be opened");
         return 2;
     }
     static ig_audit_log_result res;
     ig_status st = ig_audit_log_run(&o, fp, file, &res, err, sizeof err);
     (void)fclose(fp);
     if (st != IG_OK) {
+        /* an unreadable log has no verdict: withdraw any earlier one in --out */
         fprintf(stderr, "ig-audit log: %s\n", err);
+        (void)ig_audit_withdraw(out, "ig-audit log", err);
         ig_audit_log_free(&res);
         return 2;
     }
     if (!ig_audit_log_write_report(&res, out, err, sizeof err)) {
         fprintf(stderr, "ig-audit log: %s\n", err);
+        (void)ig_audit_withdraw(out, "ig-audit log", err);
         ig_audit_log_free(&res);
         return 2;
     }

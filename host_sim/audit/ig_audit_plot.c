@@ -1,5 +1,6 @@
 /* ig_audit_plot: hand-written SVG (see the header). */
 #include "host_sim/audit/ig_audit_plot.h"
+#include "host_sim/audit/ig_audit_report.h"
 
 #define IG_AUDIT_INF ((double)INFINITY) /* INFINITY is a float constant */
 
@@ -118,7 +119,7 @@ static double nice_step(double span, int target)
 
 bool ig_audit_plot_write(const ig_audit_plot *p, const char *path)
 {
-    FILE *f = fopen(path, "w");
+    FILE *f = ig_audit_open_path(path); /* atomic: temporary + rename */
     if (f == NULL) {
         return false;
     }
@@ -291,6 +292,6 @@ bool ig_audit_plot_write(const ig_audit_plot *p, const char *path)
     }
     fprintf(f, "</svg>\n");
     bool ok = (ferror(f) == 0);
-    ok = (fclose(f) == 0) && ok;
+    ok = ig_audit_close_ok(f, ok);
     return ok;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 bool ig_audit_mkdir(const char *dir, char *err, size_t err_len)
 {
@@ -30,6 +31,39 @@ bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name)
     return (n > 0) && ((size_t)n < len);
 }
 
+/* the files open for an atomic write: temporary and final name */
+typedef struct {
+    FILE *f;
+    char tmp[1100];
+    char final[1024];
+} atomic_file;
+static atomic_file g_open[IG_AUDIT_MAX_OPEN];
+
+FILE *ig_audit_open_path(const char *path)
+{
+    atomic_file *slot = NULL;
+    for (size_t i = 0u; (i < IG_AUDIT_MAX_OPEN) && (slot == NULL); i++) {
+        if (g_open[i].f == NULL) {
+            slot = &g_open[i];
+        }
+    }
+    int n = snprintf(slot != NULL ? slot->final : NULL, slot != NULL ? sizeof slot->final : 0u, "%s", path);
+    if ((slot == NULL) || (n < 0) || ((size_t)n >= sizeof slot->final)) {
+        return NULL;
+    }
+    /* the temporary: same directory (rename stays within one file system),
+     * hidden, unique per process */
+    const char *base = strrchr(path, '/');
+    int dlen = (base != NULL) ? (int)(base - path + 1) : 0;
+    n = snprintf(slot->tmp, sizeof slot->tmp, "%.*s.%s.tmp.%ld", dlen, path, (base != NULL) ? base + 1 : path,
+                 (long)getpid());
+    if ((n < 0) || ((size_t)n >= sizeof slot->tmp)) {
+        return NULL;
+    }
+    slot->f = fopen(slot->tmp, "w");
+    return slot->f;
+}
+
 FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_len)
 {
     char path[1024];
@@ -37,7 +71,7 @@ FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_
         (void)snprintf(err, err_len, "--out: path too long");
         return NULL;
     }
-    FILE *f = fopen(path, "w");
+    FILE *f = ig_audit_open_path(path);
     if (f == NULL) {
         (void)snprintf(err, err_len, "--out: cannot write %s", path);
     }
@@ -46,8 +80,50 @@ FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_
 
 bool ig_audit_close_ok(FILE *f, bool ok)
 {
+    atomic_file *slot = NULL;
+    for (size_t i = 0u; (i < IG_AUDIT_MAX_OPEN) && (slot == NULL); i++) {
+        if ((f != NULL) && (g_open[i].f == f)) {
+            slot = &g_open[i];
+        }
+    }
     ok = (ferror(f) == 0) && ok;
-    return (fclose(f) == 0) && ok;
+    ok = (fclose(f) == 0) && ok;
+    if (slot != NULL) {
+        slot->f = NULL;
+        if (ok && (rename(slot->tmp, slot->final) != 0)) {
+            ok = false;
+        }
+        if (!ok) {
+            (void)remove(slot->tmp);
+        }
+    }
+    return ok;
+}
+
+bool ig_audit_withdraw(const char *dir, const char *tool, const char *why)
+{
+    struct stat st;
+    if ((dir == NULL) || (stat(dir, &st) != 0) || !S_ISDIR(st.st_mode)) {
+        return true; /* nothing earlier to withdraw */
+    }
+    static const char *const verdicts[] = {"findings.json", "results.json"};
+    char path[1024];
+    for (size_t i = 0u; i < sizeof verdicts / sizeof verdicts[0]; i++) {
+        if (ig_audit_path(path, sizeof path, dir, verdicts[i])) {
+            (void)remove(path);
+        }
+    }
+    char err[64];
+    FILE *f = ig_audit_open_in(dir, "report.md", err, sizeof err);
+    if (f == NULL) {
+        return false;
+    }
+    char when[40];
+    ig_audit_now_utc(when, sizeof when);
+    fprintf(f, "# %s: no result\n\n**Result: NONE: the audit did not complete (%s).** Any earlier result in this "
+               "directory was withdrawn at %s; the other files here are from an earlier run and are not a verdict.\n",
+            tool, why, when);
+    return ig_audit_close_ok(f, true);
 }
 
 const char *ig_audit_num(char *buf, size_t len, double x, int decimals)

@@ -19,13 +19,29 @@ bool ig_audit_mkdir(const char *dir, char *err, size_t err_len);
 /* dir + "/" + name into buf; false if it does not fit. */
 bool ig_audit_path(char *buf, size_t len, const char *dir, const char *name);
 
-/* fopen(dir/name, "w"); NULL with "--out: ..." in err if the path does not
- * fit or the file cannot be created. */
+/* Opens dir/name for writing, atomically: the text goes to a temporary
+ * file beside it (dir/.name.tmp.PID) that ig_audit_close_ok renames over
+ * dir/name, so a reader never sees a half-written report and a failed write
+ * never replaces an earlier file with a partial one. NULL with "--out: ..."
+ * in err if the path does not fit or the file cannot be created. At most
+ * IG_AUDIT_MAX_OPEN files are open this way at once. */
+#define IG_AUDIT_MAX_OPEN 8
 FILE *ig_audit_open_in(const char *dir, const char *name, char *err, size_t err_len);
+/* The same for a whole path (path + ".tmp.PID" is the temporary). */
+FILE *ig_audit_open_path(const char *path);
 
-/* Closes f; true only if ok, f had no write error and fclose succeeded
+/* Closes f; true only if ok, f had no write error, fclose succeeded and
+ * (for a file of ig_audit_open_in/_path) the rename to its final name did;
+ * otherwise the temporary is removed and the final name left as it was
  * (so a full disk is not reported as a written report). */
 bool ig_audit_close_ok(FILE *f, bool ok);
+
+/* A run that ends without a result: if dir exists, its earlier verdict is
+ * withdrawn: report.md is replaced (atomically) by one saying
+ * "Result: NONE: the audit did not complete (why)", and the machine-readable
+ * verdicts (findings.json, results.json) are removed. Returns false if dir
+ * exists but the report could not be replaced. */
+bool ig_audit_withdraw(const char *dir, const char *tool, const char *why);
 
 /* A number for Markdown/CSV: "%.*f", or "-" when not finite. */
 const char *ig_audit_num(char *buf, size_t len, double x, int decimals);

@@ -385,6 +385,46 @@ static void test_command_line_refuses_to_call_nothing_clean(void)
     expect_cli_inconclusive("build/test_audit_log_nostatus.log", "no monitor status cycles");
 }
 
+/* A failed run must not leave an earlier verdict in its --out: a clean run,
+ * then the same --out with the log cut off in the middle of a line (exit 2)
+ * leaves no "Result: clean" and no findings.json, and no temporary file. */
+static void test_failed_run_withdraws_earlier_verdict(void)
+{
+    const char *dir = "build/test_audit_log_stale";
+    (void)system("rm -rf build/test_audit_log_stale");
+    FILE *f = fopen("build/test_audit_log_ok.log", "w");
+    IG_CHECK(f != NULL);
+    size_t bytes = 0u;
+    if (f != NULL) {
+        for (size_t i = 0u; i < g_n; i++) {
+            bytes += strlen(g_lines[i]) + 1u;
+            fprintf(f, "%s\n", g_lines[i]);
+        }
+        (void)fclose(f);
+    }
+    static char out[8192];
+    static char err[8192];
+    static char text[16384];
+    char cmd[512];
+    (void)snprintf(cmd, sizeof cmd, "build/ig-audit log build/test_audit_log_ok.log --robot panda --out %s --quiet", dir);
+    IG_CHECK_EQ_INT(ig_test_proc_run_split(cmd, out, sizeof out, err, sizeof err), 0);
+    (void)ig_test_proc_read_file("build/test_audit_log_stale/report.md", text, sizeof text);
+    IG_CHECK_MSG(strstr(text, "Result: clean") != NULL, "the clean run's report says clean");
+    /* the same log cut in the middle of a line, half-way through */
+    (void)snprintf(cmd, sizeof cmd, "head -c %zu build/test_audit_log_ok.log > build/test_audit_log_cut.log",
+                   bytes / 2u + 7u);
+    IG_CHECK_EQ_INT(system(cmd), 0);
+    (void)snprintf(cmd, sizeof cmd, "build/ig-audit log build/test_audit_log_cut.log --robot panda --out %s --quiet",
+                   dir);
+    IG_CHECK_EQ_INT(ig_test_proc_run_split(cmd, out, sizeof out, err, sizeof err), 2);
+    (void)ig_test_proc_read_file("build/test_audit_log_stale/report.md", text, sizeof text);
+    IG_CHECK_MSG(strstr(text, "Result: clean") == NULL, text);
+    IG_CHECK(strstr(text, "Result: NONE") != NULL);
+    (void)ig_test_proc_read_file("build/test_audit_log_stale/findings.json", text, sizeof text);
+    IG_CHECK_STR(text, "");
+    IG_CHECK_EQ_INT(system("ls -a build/test_audit_log_stale | grep -q '\\.tmp\\.'"), 256);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -394,5 +434,6 @@ int main(int argc, char **argv)
     IG_RUN(test_malformed_log_names_file_and_line);
     IG_RUN(test_nothing_to_check_is_inconclusive);
     IG_RUN(test_command_line_refuses_to_call_nothing_clean);
+    IG_RUN(test_failed_run_withdraws_earlier_verdict);
     return ig_test_finish();
 }
