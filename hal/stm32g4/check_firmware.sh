@@ -47,7 +47,7 @@ bad=$(arm-none-eabi-nm "$elf" | awk '{print $NF}' | grep -E "$forbidden" | tr '\
 result "no heap or stdio symbols in the image (arm-none-eabi-nm)" $?
 
 sz() { arm-none-eabi-size -A "$elf" | awk -v s="$1" '$1==s{print $2}'; }
-flash=$(($(sz .isr_vector) + $(sz .text) + $(sz .ARM.exidx) + $(sz .data)))
+flash=$(($(sz .isr_vector) + $(sz .ig_build_info) + $(sz .text) + $(sz .ARM.exidx) + $(sz .data)))
 ram=$(($(sz .data) + $(sz .bss) + $(sz .stack)))
 [ $bench -eq 1 ] || echo "  flash $flash of 131072 bytes, RAM $ram of 32768 bytes (of which stack $(sz .stack))"
 [ "$flash" -le 131072 ]
@@ -63,6 +63,33 @@ budget=$(sz .stack)
 [ $rc -eq 0 ] && [ -n "$stack" ] && [ "$stack" -le "$budget" ]
 result "worst-case stack ${stack:-?} bytes within the ${budget}-byte stack (static, -fstack-usage over the call graph)" $?
 
+if [ $bench -eq 0 ]; then
+    # 5. the image carries its robot, rate and build ID (.ig_build_info, read
+    #    from the .elf); another robot/rate gives another image; an unknown
+    #    robot is an error naming the known ones (issue 15)
+    info() { arm-none-eabi-objcopy -O binary -j .ig_build_info "$1" /dev/stdout 2>/dev/null | tr -d '\0'; }
+    i0=$(info "$elf")
+    echo "  image: $i0"
+    [[ "$i0" =~ ^impactguard\ robot=panda\ rate_hz=1000\ build_id=0x[0-9a-f]{8}$ ]]
+    result "the image names its robot, rate and build ID (.ig_build_info: $i0)" $?
+    m0=$(md5sum <build/stm32g4/impactguard.bin)
+    make -s --no-print-directory firmware FW_ROBOT=iiwa14 FW_RATE_HZ=500 >build/firmware-make-iiwa.log 2>&1
+    rc=$?
+    i1=$(info "$elf")
+    m1=$(md5sum <build/stm32g4/impactguard.bin)
+    [ $rc -eq 0 ] && [[ "$i1" =~ ^impactguard\ robot=iiwa14\ rate_hz=500\ build_id=0x[0-9a-f]{8}$ ]] && [ "$m1" != "$m0" ] &&
+        [ "${i1##*build_id=}" != "${i0##*build_id=}" ]
+    result "make firmware FW_ROBOT=iiwa14 FW_RATE_HZ=500 rebuilds: $i1 (another .bin, another build ID)" $?
+    msg=$(make -s --no-print-directory firmware FW_ROBOT=bogus 2>&1)
+    rc=$?
+    [ $rc -ne 0 ] && echo "$msg" | grep -q 'FW_ROBOT=bogus is not a known robot; known robots: .*panda' &&
+        echo "$msg" | grep -q iiwa14
+    result "make firmware FW_ROBOT=bogus fails (exit $rc) and lists the known robots" $?
+    make -s --no-print-directory firmware >>build/firmware-make.log 2>&1
+    rc=$?
+    [ $rc -eq 0 ] && [ "$(info "$elf")" = "$i0" ] && [ "$(md5sum <build/stm32g4/impactguard.bin)" = "$m0" ]
+    result "back to the default configuration: the same image as before (same build ID and md5)" $?
+fi
 echo "bench: firmware_flash_bytes $flash bytes"
 echo "bench: firmware_ram_bytes $ram bytes"
 [ -n "$stack" ] && echo "bench: firmware_stack_bytes $stack bytes"

@@ -24,6 +24,12 @@ SECTIONS
         KEEP(*(.vectors))
     } > FLASH
 
+    /* the image's robot, rate and build ID as text (firmware/targets/stm32g4/main.c) */
+    .ig_build_info : ALIGN(4)
+    {
+        KEEP(*(.ig_build_info))
+    } > FLASH
+
     .text : ALIGN(4)
     {
         *(.text .text.*)

@@ -16,6 +16,12 @@ ig_status ig_plant_lockstep_init(ig_plant_lockstep *ls, const ig_robot_desc *rob
     ls->t_stop_state_s = -1.0;
     ls->t_stop_output_s = -1.0;
     ls->t_standstill_s = -1.0;
+    bool stall = false;
+    for (uint8_t i = 0; i < scn->n_faults; i++) {
+        stall = stall || scn->faults[i].kind == IG_FAULT_STALL_MONITOR;
+    }
+    /* lockstep: the monitor answers every cycle, no gap allowed */
+    ig_plant_faultwatch_init(&ls->watch, scn->rate_hz, 0u, stall);
     ig_sim_bus_init(&ls->bus, 0u, 0u);
     ls->mon_node = ig_sim_bus_add_node(&ls->bus);
     ls->plant_node = ig_sim_bus_add_node(&ls->bus);
@@ -131,6 +137,16 @@ bool ig_plant_lockstep_cycle(ig_plant_lockstep *ls)
             if (ls->t_stop_output_s < 0.0 && rx.stop_output) {
                 ls->t_stop_output_s = t_s - p->first_fault_s;
             }
+        }
+        if (p->first_fault_s >= 0.0) {
+            double vmax = 0.0;
+            bool drives_stopped = true;
+            for (uint8_t j = 0; j < p->robot->n_joints; j++) {
+                vmax = fmax(vmax, fabs(p->drive[j].dq));
+                drives_stopped = drives_stopped && p->drive[j].cmd_age_s > p->drive[j].p.cmd_timeout_s;
+            }
+            ig_plant_faultwatch_cycle(&ls->watch, t_s - p->first_fault_s, (int)o->state, rx.have_clamped,
+                                      rx.stop_output, vmax, drives_stopped);
         }
         if (rx.have_clamped) {
             ls->clamped_cycles++;

@@ -25,6 +25,7 @@
 #include "firmware/app/ig_app.h"
 #include "hal/sim/ig_sim_bus.h"
 #include "host_sim/plant/ig_plant.h"
+#include "host_sim/plant/ig_plant_faultwatch.h"
 #include "host_sim/plant/ig_plant_wire.h"
 
 typedef struct {
@@ -45,6 +46,7 @@ typedef struct {
     double t_stop_output_s;  /* stop output asserted */
     double t_standstill_s;   /* every joint below 1e-3 rad/s after the fault */
     bool was_running;        /* the monitor reached RUN before the first fault */
+    ig_plant_faultwatch watch; /* precondition at the fault and reaction times (the verdict) */
     uint32_t max_unanswered_run;  /* longest run of cycles without a complete clamped command (after RUN) */
     uint32_t clamped_cycles;      /* cycles with a complete clamped command */
     uint32_t unanswered_run;

@@ -71,6 +71,7 @@
 #include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant.h"
 #include "host_sim/plant/ig_plant_canio.h"
+#include "host_sim/plant/ig_plant_faultwatch.h"
 #include "host_sim/plant/ig_plant_wire.h"
 #include "models/rbd/ig_robot.h"
 
@@ -434,8 +435,17 @@ int main(int argc, char **argv)
     const uint32_t silent_timeout_us = 2000u;
 
     double t_stop_state = -1.0;
-    double t_stop_output = -1.0;
     bool was_running = false;
+    /* the verdict: monitor in RUN, answering and the arm moving when the
+     * fault began, then state change and stop output within their bounds
+     * (ig_plant_faultwatch.h); real-time pacing allows one unanswered cycle
+     * in a row (the two timers are not in phase) */
+    bool stall_fault = false;
+    for (uint8_t i = 0; i < g_scn.n_faults; i++) {
+        stall_fault = stall_fault || g_scn.faults[i].kind == IG_FAULT_STALL_MONITOR;
+    }
+    static ig_plant_faultwatch watch;
+    ig_plant_faultwatch_init(&watch, g_scn.rate_hz, sync ? 0u : 1u, stall_fault);
     uint32_t clamped = 0;
     uint32_t unanswered = 0;
     uint32_t unanswered_max = 0;
@@ -499,29 +509,28 @@ int main(int argc, char **argv)
                 }
             }
             bool fault_started = g_plant.first_fault_s >= 0.0 && t_s + 0.5 * g_plant.dt_s >= g_plant.first_fault_s;
-            if (g_wire.have_status) {
-                if (!fault_started && g_wire.status.state == 1u) {
-                    was_running = true;
+            if (g_wire.have_status && !fault_started && g_wire.status.state == 1u) {
+                was_running = true;
+            }
+            /* the stop line, as wired on a cell: the monitor's stop output,
+             * or its hardware watchdog when no status came for
+             * watchdog_timeout_ms (ig_app_config_default: 100 ms) */
+            if (g_wire.have_status && t_s - g_wire.status_time_s > 0.1) {
+                rx.stop_output = true;
+            }
+            if (g_plant.first_fault_s >= 0.0) {
+                double vmax = 0.0;
+                bool drives_stopped = true;
+                for (uint8_t j = 0; j < robot->n_joints; j++) {
+                    vmax = fmax(vmax, fabs(g_plant.drive[j].dq));
+                    drives_stopped = drives_stopped && g_plant.drive[j].cmd_age_s > g_plant.drive[j].p.cmd_timeout_s;
                 }
-                if (fault_started && t_stop_state < 0.0 && (g_wire.status.state == 2u || g_wire.status.state == 3u)) {
-                    t_stop_state = t_s - g_plant.first_fault_s;
-                }
-                if (fault_started && t_stop_output < 0.0 && rx.stop_output) {
-                    t_stop_output = t_s - g_plant.first_fault_s;
-                }
+                ig_plant_faultwatch_cycle(&watch, t_s - g_plant.first_fault_s,
+                                          g_wire.have_status ? (int)g_wire.status.state : -1, rx.have_clamped,
+                                          rx.stop_output, vmax, drives_stopped);
+                t_stop_state = watch.state_ms >= 0.0 ? watch.state_ms * 1e-3 : -1.0;
             }
             ig_plant_cycle_end(&g_plant, &rx);
-            /* a stalled monitor stops nothing itself: the drives' own
-             * communication watchdogs do (no command for cmd_timeout_s) */
-            if (fault_started && t_stop_state < 0.0) {
-                bool all_timed_out = true;
-                for (uint8_t j = 0; j < robot->n_joints; j++) {
-                    all_timed_out = all_timed_out && g_plant.drive[j].cmd_age_s > g_plant.drive[j].p.cmd_timeout_s;
-                }
-                if (all_timed_out) {
-                    t_stop_state = g_plant.t_s - g_plant.first_fault_s;
-                }
-            }
             t_s = g_plant.t_s;
             if (trace != NULL || view) {
                 const ig_native_diag_point *dp = &g_wire.diag_point[0];
@@ -672,8 +681,24 @@ int main(int argc, char **argv)
 
     const char *expect = "none";
     bool pass = true;
+    char why[256] = "no fault";
+    bool precondition = false;
+    if (g_plant.first_fault_s >= 0.0) {
+        precondition = ig_plant_faultwatch_precondition(&watch, why, sizeof why);
+    }
     if (g_scn.expect_safe_stop) {
-        bool ok = was_running && t_stop_state >= 0.0 && t_stop_state * 1e3 <= g_scn.expect_stop_within_ms;
+        bool ok = ig_plant_faultwatch_verdict(&watch, g_scn.expect_stop_within_ms, g_scn.expect_output_within_ms, why,
+                                              sizeof why);
+        pass = pass && ok;
+        expect = pass ? "pass" : "fail";
+    }
+    if (g_scn.expect_rejected) {
+        /* rejected faulty frames: the monitor working at the fault, no stop */
+        bool ok = precondition && watch.state_ms < 0.0 && watch.output_ms < 0.0;
+        if (precondition && !ok) {
+            (void)snprintf(why, sizeof why, "a stop (state %.3f ms, output %.3f ms) where none was expected",
+                           watch.state_ms, watch.output_ms);
+        }
         pass = pass && ok;
         expect = pass ? "pass" : "fail";
     }
@@ -688,11 +713,19 @@ int main(int argc, char **argv)
            "within_tolerance=%d overruns=%u timeouts=%u ext_missed=%u decode_errors=%u wall_s=%.3f syscalls=%llu "
            "expect=%s\n",
            sync ? "sync" : "rt", (unsigned long long)g_plant.cycle, was_running ? 1 : 0, g_plant.first_fault_s,
-           t_stop_state >= 0.0 ? t_stop_state * 1e3 : -1.0, t_stop_output >= 0.0 ? t_stop_output * 1e3 : -1.0,
+           watch.state_ms, watch.output_ms,
            clamped, unanswered_max, c->happened ? ig_plant_region_name(c->region) : "none",
            c->happened ? c->speed_m_s : 0.0, c->happened ? c->mass_kg : 0.0,
            c->happened ? c->ind.peak_force_N : 0.0, c->happened ? (c->within_tolerance ? 1 : 0) : 1, overruns,
            timeouts, ext_missed, g_wire.decode_errors, wall_s, (unsigned long long)g_io.syscalls, expect);
+    if (g_plant.first_fault_s >= 0.0) {
+        printf("ig-plant: fault check precondition=%s run_cycles=%u speed_rad_s=%.4f state_ms=%.3f "
+               "state_bound_ms=%.1f output_ms=%.3f output_bound_ms=%.1f: %s\n",
+               precondition ? "ok" : "fail", (unsigned)watch.pre_run_cycles, watch.pre_speed_rad_s, watch.state_ms,
+               ig_plant_faultwatch_state_bound_ms(&watch, g_scn.expect_stop_within_ms), watch.output_ms,
+               ig_plant_faultwatch_output_bound_ms(&watch, g_scn.expect_stop_within_ms, g_scn.expect_output_within_ms),
+               why);
+    }
     if (c->happened) {
         const ig_injury_indices *ind = &c->ind;
         printf("ig-plant: contact region=%s t_s=%.4f speed_m_s=%.4f mass_kg=%.3f peak_force_N=%.2f tolerance_N=%.1f "

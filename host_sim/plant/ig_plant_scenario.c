@@ -391,15 +391,19 @@ static ig_status parse_line(parser *p, ig_scenario *s)
     } else if (strcmp(kw, "fault") == 0) {
         r = parse_fault(p, s);
     } else if (strcmp(kw, "expect") == 0) {
-        if (p->ntok == 4 && strcmp(p->tok[1], "safe_stop") == 0 && strcmp(p->tok[2], "within_ms") == 0) {
+        if ((p->ntok == 4 || (p->ntok == 6 && strcmp(p->tok[4], "output_within_ms") == 0)) &&
+            strcmp(p->tok[1], "safe_stop") == 0 && strcmp(p->tok[2], "within_ms") == 0) {
             r = num(p, 3, "within_ms", 0.0, 60000.0, &s->expect_stop_within_ms);
+            if (r == IG_OK && p->ntok == 6) {
+                r = num(p, 5, "output_within_ms", 0.0, 60000.0, &s->expect_output_within_ms);
+            }
             s->expect_safe_stop = true;
         } else if (p->ntok == 2 && strcmp(p->tok[1], "no_injury") == 0) {
             s->expect_no_injury = true;
         } else if (p->ntok == 2 && strcmp(p->tok[1], "rejected") == 0) {
             s->expect_rejected = true;
         } else {
-            return fail(p, IG_E_FORMAT, "expect", "expected 'safe_stop within_ms X', 'rejected' or 'no_injury'");
+            return fail(p, IG_E_FORMAT, "expect", "expected 'safe_stop within_ms X [output_within_ms Y]', 'rejected' or 'no_injury'");
         }
     } else {
         return fail(p, IG_E_FORMAT, kw,

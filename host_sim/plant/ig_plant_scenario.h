@@ -108,7 +108,8 @@ typedef struct {
     ig_scn_fault faults[IG_SCN_MAX_FAULTS];
     /* expectations, for tests */
     bool expect_safe_stop;
-    double expect_stop_within_ms; /* after the first fault's start */
+    double expect_stop_within_ms; /* after the first fault's start, at 1 kHz (ig_plant_faultwatch.h) */
+    double expect_output_within_ms; /* stop output bound; 0 = the default (ig_plant_faultwatch.h) */
     bool expect_no_injury;        /* every contact within its tolerance */
     bool expect_rejected;         /* the faulty frames are rejected (counted), and no stop is needed */
 } ig_scenario;

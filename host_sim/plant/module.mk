@@ -3,7 +3,7 @@
 # HIL suites (docs/simulator.md).
 PLANT_LIB_SRCS := $(addprefix host_sim/plant/,ig_plant_rng.c ig_plant_scenario.c ig_plant_drive.c \
                   ig_plant_human.c ig_plant_motion.c ig_plant_contact.c ig_plant.c ig_plant_wire.c ig_plant_canio.c \
-                  ig_plant_lockstep.c)
+                  ig_plant_lockstep.c ig_plant_faultwatch.c)
 HOST_SRCS += $(PLANT_LIB_SRCS)
 FUZZ_TARGETS += scenario human
 

@@ -85,6 +85,9 @@ static void test_demo_clamped(void)
     IG_CHECK_EQ_U(lb.max_unanswered_run, 0u);
 }
 
+/* The verdict of one fault scenario (ig_plant_faultwatch.h): the monitor in
+ * RUN, answering and the arm moving when the fault began, then the state
+ * change and the stop output each within its bound. */
 static void check_fault(const char *path)
 {
     if (!load(path)) {
@@ -102,23 +105,76 @@ static void check_fault(const char *path)
     }
     const ig_app_counters *c = ig_app_get_counters(&la.app);
     uint32_t bad_after = c->rx_bad_crc + c->rx_bad_sequence + c->rx_out_of_range + c->rx_bad_length;
-    IG_CHECK_MSG(la.was_running, "monitor in RUN before the fault");
+    char why[256];
+    bool pre = ig_plant_faultwatch_precondition(&la.watch, why, sizeof why);
+    IG_CHECK_MSG(pre, why);
     if (scn.expect_rejected) {
         /* a fault the E2E check masks: refused frames counted, nothing applied,
          * and no stop needed since fresh data kept arriving */
-        printf("  %-44s rejected %u frames, no stop (state %s)\n", path, bad_after - bad_before,
-               ig_monitor_state_name(ig_plant_lockstep_outputs(&la)->state));
+        printf("  %-44s rejected %u frames, no stop (state %s); %s\n", path, bad_after - bad_before,
+               ig_monitor_state_name(ig_plant_lockstep_outputs(&la)->state), why);
         IG_CHECK_GT(bad_after, bad_before);
-        IG_CHECK_LT(la.t_stop_state_s, 0.0);
+        IG_CHECK_LT(la.watch.state_ms, 0.0);
+        IG_CHECK_LT(la.watch.output_ms, 0.0);
         return;
     }
-    printf("  %-44s stop after %7.1f ms (limit %.0f ms), stop output %7.1f ms\n", path, la.t_stop_state_s * 1e3,
-           scn.expect_stop_within_ms, la.t_stop_output_s * 1e3);
     IG_CHECK(scn.expect_safe_stop);
-    IG_CHECK_GE(la.t_stop_state_s, 0.0);
-    IG_CHECK_LE(la.t_stop_state_s * 1e3, scn.expect_stop_within_ms);
-    /* the stop output follows: the arm ends de-energised */
-    IG_CHECK_GE(la.t_stop_output_s, la.t_stop_state_s);
+    bool ok = ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, scn.expect_output_within_ms, why,
+                                          sizeof why);
+    printf("  %-44s %s\n", path, why);
+    IG_CHECK_MSG(ok, why);
+}
+
+/* A check that cannot pass by accident: the same fault scenario with the
+ * monitor not working when the fault begins must FAIL the verdict. */
+static void test_broken_cases_fail(void)
+{
+    char why[256];
+    const ig_robot_desc *r = ig_robot_find("panda");
+    /* 1. the monitor asked to stop (SAFE_STOP, then FAULT) 1 s before the fault */
+    if (load("host_sim/scenarios/fault_crc.scn")) {
+        IG_CHECK_EQ_INT(ig_plant_lockstep_init(&la, r, &scn, &human, 1u, true, true), IG_OK);
+        bool asked = false;
+        while (ig_plant_lockstep_cycle(&la)) {
+            if (!asked && la.plant.t_s >= scn.faults[0].at_s - 1.0) {
+                ig_app_request_safe_stop(&la.app);
+                asked = true;
+            }
+        }
+        IG_CHECK(asked);
+        IG_CHECK(la.was_running); /* the old check ("was in RUN once") passed here */
+        IG_CHECK(!ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, 0.0, why, sizeof why));
+        IG_CHECK_MSG(strstr(why, "monitor not working") != NULL, why);
+        printf("  stopped before the fault: %s\n", why);
+    }
+    /* 2. the fault begins before the monitor reached RUN (start-up) */
+    if (load("host_sim/scenarios/fault_crc.scn")) {
+        scn.faults[0].at_s = 0.004;
+        IG_CHECK_EQ_INT(ig_plant_lockstep_init(&la, r, &scn, &human, 1u, true, true), IG_OK);
+        run(&la);
+        IG_CHECK(!ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, 0.0, why, sizeof why));
+        IG_CHECK_MSG(strstr(why, "monitor not working") != NULL, why);
+        printf("  fault during start-up: %s\n", why);
+    }
+    /* 3. the arm standing still when the fault begins (no motion step) */
+    if (load("host_sim/scenarios/fault_crc.scn")) {
+        scn.n_steps = 0;
+        IG_CHECK_EQ_INT(ig_plant_lockstep_init(&la, r, &scn, &human, 1u, true, true), IG_OK);
+        run(&la);
+        IG_CHECK(!ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, 0.0, why, sizeof why));
+        IG_CHECK_MSG(strstr(why, "not moving") != NULL, why);
+        printf("  arm at rest: %s\n", why);
+    }
+    /* 4. a bound tighter than the reaction: the verdict reports it */
+    if (load("host_sim/scenarios/fault_crc.scn")) {
+        IG_CHECK_EQ_INT(ig_plant_lockstep_init(&la, r, &scn, &human, 1u, true, true), IG_OK);
+        run(&la);
+        IG_CHECK(ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, 0.0, why, sizeof why));
+        IG_CHECK(!ig_plant_faultwatch_verdict(&la.watch, 1.0, 0.0, why, sizeof why));
+        IG_CHECK_MSG(strstr(why, "state change") != NULL, why);
+        IG_CHECK(!ig_plant_faultwatch_verdict(&la.watch, scn.expect_stop_within_ms, 1.0, why, sizeof why));
+        IG_CHECK_MSG(strstr(why, "stop output") != NULL, why);
+    }
 }
 
 static void test_faults(void)
@@ -143,5 +199,6 @@ int main(int argc, char **argv)
     IG_RUN(test_same_seed_same_hash);
     IG_RUN(test_demo_clamped);
     IG_RUN(test_faults);
+    IG_RUN(test_broken_cases_fail);
     return ig_test_finish();
 }

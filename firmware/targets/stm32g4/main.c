@@ -15,6 +15,18 @@
 #ifndef IG_FW_RATE_HZ
 #define IG_FW_RATE_HZ 1000u
 #endif
+#ifndef IG_FW_BUILD_ID
+#define IG_FW_BUILD_ID 0u
+#endif
+#ifndef IG_FW_BUILD_INFO
+#define IG_FW_BUILD_INFO "impactguard robot=" IG_FW_ROBOT " rate_hz=? build_id=0x00000000"
+#endif
+
+/* The image's identity: robot, rate and build ID (make firmware, see
+ * module.mk) as text in its own section, kept by the linker script at a
+ * fixed place after the vectors: tools read it from the .elf (objdump -s -j
+ * .ig_build_info), a debug probe from flash. */
+__attribute__((section(".ig_build_info"), used)) static const char ig_fw_build_info[] = IG_FW_BUILD_INFO;
 /* sample points: 80 % nominal, 75 % data (the whole bus must use the same
  * bit timing; docs/flashing.md) */
 #define IG_FW_NOMINAL_SAMPLE_PERMILLE 800u

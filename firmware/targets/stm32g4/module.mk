@@ -17,10 +17,33 @@ FW_MCU_OBJS := $(FW_MCU_SRCS:%.c=build/arm/obj/%.o)
 MCU_GATE_SRCS += firmware/targets/stm32g4/main.c
 FW_LD := hal/stm32g4/stm32g474re.ld
 
-# the robot and rate are compiled into main.o only
-build/arm/obj/firmware/targets/stm32g4/main.o: firmware/targets/stm32g4/main.c
+# The robot and rate are compiled into main.o only; main.o depends on
+# build/stm32g4/fw-config, rewritten only when the configuration (robot,
+# rate, build ID) changes, so `make firmware FW_ROBOT=iiwa14 FW_RATE_HZ=500`
+# after a Panda build rebuilds main.o and relinks the image. An unknown robot
+# or a rate outside the app's 10..4000 Hz is an error naming the known ones.
+# The build ID: cksum of the commit, the uncommitted changes under firmware/,
+# hal/ and models/, robot and rate (the same sources and settings give the
+# same ID); it is in the image's .ig_build_info section with robot and rate
+# (hal/stm32g4/check_firmware.sh reads it from the .elf).
+FW_ROBOTS := $(shell grep -h -A1 '^const ig_robot_desc ig_robot_desc_' models/rbd/robots/*.c | \
+               sed -n 's/^ *"\([A-Za-z0-9_]*\)",$$/\1/p')
+FW_BUILD_ID = $(shell { git rev-parse HEAD 2>/dev/null || echo no-git; git diff HEAD -- firmware hal models 2>/dev/null; \
+                echo '$(FW_ROBOT) $(FW_RATE_HZ)'; } | cksum | cut -d' ' -f1)
+FW_CONFIG = robot=$(FW_ROBOT) rate_hz=$(FW_RATE_HZ) build_id=$(FW_BUILD_ID)
+build/stm32g4/fw-config: FORCE
+	@if [ -z "$(FW_ROBOT)" ] || ! echo " $(FW_ROBOTS) " | grep -q " $(FW_ROBOT) "; then \
+	    echo "make firmware: FW_ROBOT=$(FW_ROBOT) is not a known robot; known robots: $(FW_ROBOTS)" >&2; exit 1; fi
+	@if ! [[ "$(FW_RATE_HZ)" =~ ^[1-9][0-9]*$$ ]] || [ "$(FW_RATE_HZ)" -lt 10 ] || [ "$(FW_RATE_HZ)" -gt 4000 ]; then \
+	    echo "make firmware: FW_RATE_HZ=$(FW_RATE_HZ) is not a whole number of Hz in 10..4000" >&2; exit 1; fi
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_FLAGS) -DIG_FW_ROBOT='"$(FW_ROBOT)"' -DIG_FW_RATE_HZ=$(FW_RATE_HZ)u -MMD -MP -c $< -o $@
+	@c='$(FW_CONFIG)'; echo "$$c" | cmp -s - $@ || { echo "$$c" >$@; echo "firmware configuration: $$c"; }
+build/arm/obj/firmware/targets/stm32g4/main.o: firmware/targets/stm32g4/main.c build/stm32g4/fw-config
+	@mkdir -p $(@D)
+	@set -- $$(cat build/stm32g4/fw-config); id=$${3#build_id=}; \
+	 cmd="$(ARM_CC) $(ARM_FLAGS) -DIG_FW_ROBOT='\"$(FW_ROBOT)\"' -DIG_FW_RATE_HZ=$(FW_RATE_HZ)u -DIG_FW_BUILD_ID=$${id}u \
+	   -DIG_FW_BUILD_INFO='\"impactguard $$1 $$2 build_id=$$(printf '0x%08x' $$id)\"' -MMD -MP -c $< -o $@"; \
+	 echo "$$cmd"; eval "$$cmd"
 
 build/stm32g4/impactguard.elf: $(FW_MCU_OBJS) build/arm/lib/libig_fs.a $(FW_LD)
 	@mkdir -p $(@D)
