@@ -166,7 +166,7 @@ firmware: $(FIRMWARE_TARGETS)
 
 # DEMO_CMD is set by host_sim (the demo harness); the fallback shows one
 # collision the model predicts, so the command works at every commit.
-DEMO_CMD ?= build/ig-sim collide --part nose --mass 67 --speed 1.0
+DEMO_CMD ?= build/ig-sim collide --part nasal --mass 67 --speed 1.0
 demo: all
 	@$(DEMO_CMD)
 

@@ -14,11 +14,15 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: ig-sim collide --part frontal|nose|neck|chest --mass KG --speed M_S [--constrained]\n"
+    fprintf(f, "usage: ig-sim collide --part frontal|nasal|larynx|chest --mass KG --speed M_S [--constrained]\n"
                "                      [--json] [--trace FILE.csv] [--svg FILE.svg]\n"
+               "  --part   body region hit: frontal (ISO/TS 15066 region skull_forehead), nasal (face),\n"
+               "           larynx (neck), chest (chest); old spellings nose, neck still accepted, with a note\n"
                "  --mass   reflected robot mass, %g..%g kg\n"
                "  --speed  robot speed at contact, 0..%g m/s\n"
-               "  --constrained  human clamped (body fixed), robot stops in category 0 after detection\n",
+               "  --constrained  human clamped (body fixed), robot stops in category 0 after detection\n"
+               "  --json   one JSON object instead of the text report\n"
+               "  --trace FILE.csv  write the time series; --svg FILE.svg  plot it\n",
             IG_COLLISION_MASS_MIN_KG, IG_COLLISION_MASS_MAX_KG, IG_COLLISION_SPEED_MAX_M_S);
 }
 
@@ -89,13 +93,13 @@ int ig_sim_cmd_collide(int argc, char **argv)
     double tol = ig_collision_force_tolerance_N(o.part);
     const char *mark = ig_collision_force_mark(o.part, r.peak_force_N);
     if (o.json) {
-        printf("{\"model\":\"%s\",\"part\":\"%s\",\"mass_kg\":%.6g,\"speed_m_s\":%.6g,\"constrained\":%s,"
+        printf("{\"model\":\"%s\",\"part\":\"%s\",\"iso_region\":\"%s\",\"mass_kg\":%.6g,\"speed_m_s\":%.6g,\"constrained\":%s,"
                "\"peak_force_N\":%.3f,\"force_tolerance_N\":%.1f,\"force_mark\":\"%s\",\"hic36\":%.4f,"
                "\"a3ms_head_g\":%.4f,\"a_max_head_g\":%.4f,\"neck_compression_N\":%.3f,\"neck_tension_N\":%.3f,"
                "\"neck_shear_N\":%.3f,\"neck_moment_Nm\":%.4f,\"neck_flexion_Nm\":%.4f,\"neck_extension_Nm\":%.4f,"
                "\"chest_deflection_mm\":%.4f,\"vc_m_s\":%.5f,\"a3ms_chest_g\":%.4f,\"contact_duration_s\":%.5f",
-               IG_COLLISION_MODEL_VERSION, part, o.mass_kg, o.speed_m_s, o.constrained ? "true" : "false",
-               r.peak_force_N, tol, mark, r.hic36, r.a3ms_head_g, r.a_max_head_g, r.neck_compression_N,
+               IG_COLLISION_MODEL_VERSION, part, ig_region_iso15066_name((int32_t)o.part), o.mass_kg, o.speed_m_s,
+               o.constrained ? "true" : "false", r.peak_force_N, tol, mark, r.hic36, r.a3ms_head_g, r.a_max_head_g, r.neck_compression_N,
                r.neck_tension_N, r.neck_shear_N, r.neck_moment_Nm, r.neck_flexion_Nm, r.neck_extension_Nm,
                r.chest_deflection_mm, r.vc_m_s, r.a3ms_chest_g, r.contact_duration_s);
         if (o.part == IG_REGION_CHEST) { /* the chest compression mark (paper Sec. 2.3, 4.3.3) */
@@ -104,8 +108,9 @@ int ig_sim_cmd_collide(int argc, char **argv)
         }
         printf("}\n");
     } else {
-        printf("collision model %s: %s, %g kg at %g m/s, %s human\n", IG_COLLISION_MODEL_VERSION, part, o.mass_kg,
-               o.speed_m_s, o.constrained ? "constrained" : "unconstrained");
+        printf("collision model %s: %s (ISO/TS 15066 region %s), %g kg at %g m/s, %s human\n",
+               IG_COLLISION_MODEL_VERSION, part, ig_region_iso15066_name((int32_t)o.part), o.mass_kg, o.speed_m_s,
+               o.constrained ? "constrained" : "unconstrained");
         printf("  peak contact force     %10.1f N   (tolerance %.0f N: %s)\n", r.peak_force_N, tol, mark);
         printf("  HIC36                  %10.3f\n", r.hic36);
         printf("  head a3ms              %10.2f g   (highest 3 ms moving average)\n", r.a3ms_head_g);

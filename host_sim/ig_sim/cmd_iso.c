@@ -11,12 +11,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The canonical names (models/core/ig_body.h for the four guarded
+ * regions, ISO short names for the others), each with its ISO region. */
 static void region_list(FILE *f)
 {
     for (int i = 0; i < (int)IG_ISO_REGION_COUNT; i++) {
-        fprintf(f, "%s%s", (i == 0) ? "" : ", ", ig_iso15066_region_name((ig_iso_region)i));
+        const char *canon = ig_iso15066_region_canonical_name((ig_iso_region)i);
+        const char *iso = ig_iso15066_region_name((ig_iso_region)i);
+        fprintf(f, "%s%s", (i == 0) ? "" : ", ", canon);
+        if (strcmp(canon, iso) != 0) {
+            fprintf(f, " (ISO %s)", iso);
+        }
     }
-    fprintf(f, "; aliases skull, frontal, nose, nasal, larynx, back, upper_arm, lower_arm, hand, thigh, lower_leg, ...");
+    fprintf(f, "; old spellings (face, skull_forehead, neck, nose, skull, hand, ...) still accepted, with a note");
 }
 
 static int bad_region(const char *given)
@@ -83,6 +90,11 @@ int ig_sim_cmd_iso(int argc, char **argv)
     if (r == IG_ISO_REGION_COUNT) {
         return bad_region(region_arg);
     }
+    const char *canon = ig_iso15066_region_canonical_name(r);
+    if (strcmp(region_arg, canon) != 0) { /* scripts written before the one vocabulary keep working */
+        fprintf(stderr, "ig-sim iso: note: --region %s is an old name of --region %s; please use %s\n", region_arg,
+                canon, canon);
+    }
     if (mass_arg == NULL) {
         return bad_mass();
     }
@@ -102,20 +114,20 @@ int ig_sim_cmd_iso(int argc, char **argv)
     double v_tr = ig_iso15066_v_max_d(r, mass, true);
     double e_qs = ig_iso15066_energy_limit_J_d(r, false);
     double e_tr = ig_iso15066_energy_limit_J_d(r, true);
-    const char *name = ig_iso15066_region_name(r);
+    const char *iso_name = ig_iso15066_region_name(r);
     if (json) {
-        printf("{\"basis\":\"ISO/TS 15066:2016 Annex A\",\"region\":\"%s\",\"robot_mass_kg\":%.10g,"
+        printf("{\"basis\":\"ISO/TS 15066:2016 Annex A\",\"region\":\"%s\",\"iso_region\":\"%s\",\"robot_mass_kg\":%.10g,"
                "\"effective_mass_kg\":%.10g,\"spring_N_m\":%.10g,\"reduced_mass_kg\":%.10g,"
                "\"quasi_static_force_N\":%.10g,\"quasi_static_energy_J\":%.10g,\"v_max_quasi_static_m_s\":%.10g,"
                "\"transient_permitted\":%s,\"transient_force_N\":%.10g,\"transient_energy_J\":%.10g,"
                "\"v_max_transient_m_s\":%.10g}\n",
-               name, mass, d.effective_mass_kg, d.spring_N_m, mu, d.quasi_static_force_N, e_qs, v_qs,
+               canon, iso_name, mass, d.effective_mass_kg, d.spring_N_m, mu, d.quasi_static_force_N, e_qs, v_qs,
                d.transient_permitted ? "true" : "false", d.transient_force_N, e_tr, v_tr);
         return 0;
     }
     printf("ISO/TS 15066:2016 Annex A two-body limits (models/iso15066)\n");
-    printf("  region            %s: m_H %.4g kg, k %.4g N/mm (Table A.3)\n", name, d.effective_mass_kg,
-           d.spring_N_m / 1000.0);
+    printf("  region            %s (ISO/TS 15066 region %s): m_H %.4g kg, k %.4g N/mm (Table A.3)\n", canon,
+           iso_name, d.effective_mass_kg, d.spring_N_m / 1000.0);
     printf("  robot mass m_R    %.4g kg -> reduced mass mu %.4g kg\n", mass, mu);
     printf("  quasi-static      F_s %.4g N (Table A.2), E %.4g J, v_max %.4f m/s\n", d.quasi_static_force_N, e_qs,
            v_qs);

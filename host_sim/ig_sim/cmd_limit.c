@@ -28,11 +28,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const k_region_names[IG_REGION_COUNT] = {"frontal", "nasal", "larynx", "chest"};
-
+/* the one vocabulary (models/core/ig_body.h) */
 static const char *region_name(int r)
 {
-    return ((r >= 0) && (r < (int)IG_REGION_COUNT)) ? k_region_names[r] : "none";
+    return ig_region_name((int32_t)r);
 }
 
 /* "key": value per region, null where the region is not guarded */

@@ -23,7 +23,7 @@ int ig_sim_cmd_table(int argc, char **argv)
         return 2;
     }
     if (o.help) {
-        printf("usage: ig-sim table --part frontal|nose|neck|chest [--mass KG (default 67)] [--json]\n");
+        printf("usage: ig-sim table --part frontal|nasal|larynx|chest [--mass KG (default 67)] [--json]\n");
         return 0;
     }
     ig_collision_params p;

@@ -9,18 +9,7 @@
 
 const char *ig_plant_region_name(ig_region r)
 {
-    switch (r) {
-    case IG_REGION_FRONTAL:
-        return "frontal";
-    case IG_REGION_NASAL:
-        return "nasal";
-    case IG_REGION_LARYNX:
-        return "larynx";
-    case IG_REGION_CHEST:
-        return "chest";
-    default:
-        return "?";
-    }
+    return ig_region_name((int32_t)r); /* the one vocabulary, models/core/ig_body.h */
 }
 
 void ig_plant_human_default(ig_plant_human *h)

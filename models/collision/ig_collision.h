@@ -206,7 +206,8 @@ ig_status ig_collision_max_safe_speed(const ig_collision_params *p, ig_region si
                                       double mass_kg, double force_limit_N, double deflection_limit_mm,
                                       double *v_max_m_s);
 
-/* Short names for the CLI and reports: "frontal", "nose", "neck", "chest". */
+/* The canonical region name (ig_region_name): "frontal", "nasal", "larynx",
+ * "chest"; "none" for an invalid site. */
 const char *ig_collision_site_name(ig_region site);
 
 #endif

@@ -6,19 +6,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-bool ig_collision_cli_part(const char *s, ig_region *out)
+bool ig_collision_cli_part(const char *s, ig_region *out, bool *old_spelling)
 {
-    static const char *const names[IG_REGION_COUNT] = {"frontal", "nose", "neck", "chest"};
     if (s == NULL) {
         return false;
     }
-    for (int i = 0; i < (int)IG_REGION_COUNT; i++) {
-        if (strcmp(s, names[i]) == 0) {
-            *out = (ig_region)i;
-            return true;
-        }
+    ig_region r = ig_region_parse(s);
+    bool old = false;
+    if (r == IG_REGION_COUNT) {
+        r = ig_region_parse_old_spelling(s);
+        old = true;
     }
-    return false;
+    if (r == IG_REGION_COUNT) {
+        return false;
+    }
+    *out = r;
+    if (old_spelling != NULL) {
+        *old_spelling = old;
+    }
+    return true;
 }
 
 bool ig_collision_cli_number(const char *s, double lo, double hi, double *out)
@@ -55,10 +61,15 @@ bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision
         } else if (!table_mode && (strcmp(a, "--constrained") == 0)) {
             o->constrained = true;
         } else if (strcmp(a, "--part") == 0) {
-            if (!ig_collision_cli_part(val, &o->part)) {
-                snprintf(err, err_len, "ig-sim %s: --part: expected one of frontal, nose, neck, chest, got '%s'", cmd,
-                         val ? val : "(missing)");
+            bool old = false;
+            if (!ig_collision_cli_part(val, &o->part, &old)) {
+                snprintf(err, err_len, "ig-sim %s: --part: expected one of frontal, nasal, larynx, chest, got '%s'",
+                         cmd, val ? val : "(missing)");
                 return false;
+            }
+            if (old) { /* scripts written before the one vocabulary keep working */
+                fprintf(stderr, "ig-sim %s: note: --part %s is the old name of --part %s; please use %s\n", cmd, val,
+                        ig_region_name((int32_t)o->part), ig_region_name((int32_t)o->part));
             }
             o->have_part = true;
             i++;
@@ -103,7 +114,7 @@ bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision
         return true;
     }
     if (!o->have_part) {
-        snprintf(err, err_len, "ig-sim %s: --part: required, one of frontal, nose, neck, chest", cmd);
+        snprintf(err, err_len, "ig-sim %s: --part: required, one of frontal, nasal, larynx, chest", cmd);
         return false;
     }
     if (!o->have_mass) {

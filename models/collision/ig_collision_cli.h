@@ -24,8 +24,11 @@ typedef struct {
     const char *svg_path;   /* NULL: none */
 } ig_collision_cli_opts;
 
-/* Parses "frontal|nose|neck|chest"; false if unknown. */
-bool ig_collision_cli_part(const char *s, ig_region *out);
+/* Parses a region name: the canonical "frontal|nasal|larynx|chest"
+ * (models/core/ig_body.h) or an old spelling ("nose", "neck"), then sets
+ * *old_spelling (may be NULL) so the caller can print a note. false if
+ * unknown (*out untouched). */
+bool ig_collision_cli_part(const char *s, ig_region *out, bool *old_spelling);
 
 /* Parses a finite number in [lo, hi] (whole string). */
 bool ig_collision_cli_number(const char *s, double lo, double hi, double *out);

@@ -148,16 +148,5 @@ ig_status ig_collision_params_validate(const ig_collision_params *p)
 
 const char *ig_collision_site_name(ig_region site)
 {
-    switch (site) {
-    case IG_REGION_FRONTAL:
-        return "frontal";
-    case IG_REGION_NASAL:
-        return "nose";
-    case IG_REGION_LARYNX:
-        return "neck";
-    case IG_REGION_CHEST:
-        return "chest";
-    default:
-        return "?";
-    }
+    return ig_region_name((int32_t)site);
 }

@@ -13,6 +13,8 @@
 #ifndef IG_BODY_H
 #define IG_BODY_H
 
+#include <stdint.h>
+
 typedef enum {
     IG_REGION_FRONTAL = 0,
     IG_REGION_NASAL = 1,
@@ -20,6 +22,41 @@ typedef enum {
     IG_REGION_CHEST = 3,
     IG_REGION_COUNT = 4
 } ig_region;
+
+/* The one vocabulary of body regions (docs/configuration.md, "Body
+ * regions"): every CLI option, configuration key, JSON value, DBC value
+ * table and document uses these names, and every program prints them.
+ *
+ *   region    paper's contact site        ISO/TS 15066 Table A.2 region
+ *   frontal   frontal bone                skull_forehead (skull and forehead)
+ *   nasal     nasal bone                  face
+ *   larynx    thyroid/cricoid cartilage   neck
+ *   chest     sternum                     chest
+ *
+ * The ISO column is the region whose ISO/TS 15066 limits apply to the site
+ * (models/iso15066: ig_iso15066_region_for). */
+
+/* Canonical name of a region: "frontal", "nasal", "larynx", "chest";
+ * "none" for any other value (e.g. -1, the "no limiting region" of the
+ * diagnostics). Never NULL. */
+const char *ig_region_name(int32_t region);
+
+/* Name of the ISO/TS 15066 Table A.2 region a guarded region maps to
+ * ("skull_forehead", "face", "neck", "chest"); "none" for any other
+ * value. The same strings as ig_iso15066_region_name(). Never NULL. */
+const char *ig_region_iso15066_name(int32_t region);
+
+/* The region with canonical name `name` (NUL-terminated, at most 32
+ * characters examined); IG_REGION_COUNT when it is not a canonical name.
+ * NULL gives IG_REGION_COUNT. */
+ig_region ig_region_parse(const char *name);
+
+/* The region an old spelling stood for: "nose" (nasal) and "neck"
+ * (larynx), the names `ig-sim collide/table --part` used before the
+ * vocabulary was unified; IG_REGION_COUNT for anything else (including
+ * the canonical names). Callers accept an old spelling only where users
+ * may have scripts, and print a note naming the canonical name. */
+ig_region ig_region_parse_old_spelling(const char *name);
 
 typedef enum {
     IG_CONTACT_FREE = 0,

@@ -5,7 +5,7 @@
  * Layout and lookup rules: models/safety_map/ig_safety_map.h.
  *
  * Model:
- * Park-Song-Haddadin collision model psh-6dof-1.1, params d9ecd09c
+ * Park-Song-Haddadin collision model psh-6dof-1.1, params fb8132c6
  *
  * Parameters (ig_collision_params, models/collision/ig_collision_params.c;
  * sources and assumptions in docs/model.md):
@@ -42,14 +42,14 @@
  *   site[frontal].lever_m = 0.12
  *   site[frontal].normal_tilt_deg = 20
  *   site[frontal].radius_sum_m = 0.14000000000000001
- *   site[nose].stiffness_N_m = 38000
- *   site[nose].lever_m = 0.089999999999999997
- *   site[nose].normal_tilt_deg = 0
- *   site[nose].radius_sum_m = 0.10000000000000001
- *   site[neck].stiffness_N_m = 22000
- *   site[neck].lever_m = 0.070000000000000007
- *   site[neck].normal_tilt_deg = 0
- *   site[neck].radius_sum_m = 0.105
+ *   site[nasal].stiffness_N_m = 38000
+ *   site[nasal].lever_m = 0.089999999999999997
+ *   site[nasal].normal_tilt_deg = 0
+ *   site[nasal].radius_sum_m = 0.10000000000000001
+ *   site[larynx].stiffness_N_m = 22000
+ *   site[larynx].lever_m = 0.070000000000000007
+ *   site[larynx].normal_tilt_deg = 0
+ *   site[larynx].radius_sum_m = 0.105
  *   site[chest].stiffness_N_m = 280000
  *   site[chest].lever_m = 0.35999999999999999
  *   site[chest].normal_tilt_deg = 0
@@ -86,7 +86,7 @@ const ig_safety_map *ig_safety_map_default(void)
     static const ig_safety_map k_safety_map = {
         .magic = 0x49474D50u,
         .format_version = 1u,
-        .model_id = "Park-Song-Haddadin collision model psh-6dof-1.1, params d9ecd09c",
+        .model_id = "Park-Song-Haddadin collision model psh-6dof-1.1, params fb8132c6",
         .mass_kg = {
             0.5f, 0.549885869f, 0.604748905f, 0.665085733f, 0.731442451f, 0.804419696f, 0.884678006f, 0.972943842f,
             1.07001615f, 1.17677343f, 1.29418218f, 1.42330492f, 1.56531048f, 1.72148407f, 1.8932395f, 2.08213115f,

@@ -78,6 +78,17 @@ const char *ig_iso15066_region_name(ig_iso_region r)
     return name;
 }
 
+const char *ig_iso15066_region_canonical_name(ig_iso_region r)
+{
+    const char *name = ig_iso15066_region_name(r);
+    for (uint32_t site = 0u; site < (uint32_t)IG_REGION_COUNT; site++) {
+        if (ig_iso15066_region_for((ig_region)site) == r) {
+            name = ig_region_name((int32_t)site);
+        }
+    }
+    return name;
+}
+
 /* Bounded string equality (no libc): equal when both end at the same
  * place within NAME_MAX_CHARS characters. */
 static bool name_equal(const char *a, const char *b)

@@ -38,6 +38,13 @@ ig_iso_region ig_iso15066_region_for(ig_region site);
 /* Short lower-case name ("skull_forehead", "face", ...), or "invalid". */
 const char *ig_iso15066_region_name(ig_iso_region r);
 
+/* The region's name in the project's one vocabulary (models/core/ig_body.h):
+ * the guarded region's name for the four regions a guarded region maps to
+ * ("frontal" for skull_forehead, "nasal" for face, "larynx" for neck,
+ * "chest"), the ISO short name for the others ("hand_fingers", ...);
+ * "invalid" for an invalid region. ig_iso15066_region_parse() accepts it. */
+const char *ig_iso15066_region_canonical_name(ig_iso_region r);
+
 /* Looks a region up by its short name or an alias ("skull", "forehead",
  * "frontal", "nose", "nasal", "larynx", "back", "upper_arm", "hand",
  * "thigh", "lower_leg", ...). Returns IG_ISO_REGION_COUNT when unknown.

@@ -35,36 +35,36 @@ static void test_collide_error_paths(void)
     expect_error("collide", "--part");
     expect_error("collide --part elbow --mass 67 --speed 1", "--part");
     expect_error("collide --part --mass 67 --speed 1", "--part");
-    expect_error("collide --part nose --speed 1", "--mass");
-    expect_error("collide --part nose --mass 0 --speed 1", "--mass");
-    expect_error("collide --part nose --mass -4 --speed 1", "--mass");
-    expect_error("collide --part nose --mass 1e9 --speed 1", "--mass");
-    expect_error("collide --part nose --mass nan --speed 1", "--mass");
-    expect_error("collide --part nose --mass 67kg --speed 1", "--mass");
-    expect_error("collide --part nose --mass", "--mass");
-    expect_error("collide --part nose --mass 67", "--speed");
-    expect_error("collide --part nose --mass 67 --speed -0.5", "--speed");
-    expect_error("collide --part nose --mass 67 --speed 10.5", "--speed");
-    expect_error("collide --part nose --mass 67 --speed NaN", "--speed");
-    expect_error("collide --part nose --mass 67 --speed inf", "--speed");
-    expect_error("collide --part nose --mass 67 --speed 1 --trace", "--trace");
-    expect_error("collide --part nose --mass 67 --speed 1 --svg --json", "--svg");
-    expect_error("collide --part nose --mass 67 --speed 1 --bogus", "--bogus");
+    expect_error("collide --part nasal --speed 1", "--mass");
+    expect_error("collide --part nasal --mass 0 --speed 1", "--mass");
+    expect_error("collide --part nasal --mass -4 --speed 1", "--mass");
+    expect_error("collide --part nasal --mass 1e9 --speed 1", "--mass");
+    expect_error("collide --part nasal --mass nan --speed 1", "--mass");
+    expect_error("collide --part nasal --mass 67kg --speed 1", "--mass");
+    expect_error("collide --part nasal --mass", "--mass");
+    expect_error("collide --part nasal --mass 67", "--speed");
+    expect_error("collide --part nasal --mass 67 --speed -0.5", "--speed");
+    expect_error("collide --part nasal --mass 67 --speed 10.5", "--speed");
+    expect_error("collide --part nasal --mass 67 --speed NaN", "--speed");
+    expect_error("collide --part nasal --mass 67 --speed inf", "--speed");
+    expect_error("collide --part nasal --mass 67 --speed 1 --trace", "--trace");
+    expect_error("collide --part nasal --mass 67 --speed 1 --svg --json", "--svg");
+    expect_error("collide --part nasal --mass 67 --speed 1 --bogus", "--bogus");
     /* the range is named */
     char out[4096];
-    run("build/ig-sim collide --part nose --mass 67 --speed 12", out, sizeof out);
+    run("build/ig-sim collide --part nasal --mass 67 --speed 12", out, sizeof out);
     IG_CHECK(strstr(out, "[0, 10] m/s") != NULL);
-    run("build/ig-sim collide --part nose --mass 0 --speed 1", out, sizeof out);
+    run("build/ig-sim collide --part nasal --mass 0 --speed 1", out, sizeof out);
     IG_CHECK(strstr(out, "kg") != NULL);
     /* unwritable output files: refused up front, the one line only (no result printed first) */
-    expect_error("collide --part nose --mass 67 --speed 1 --trace /nonexistent/dir/t.csv", "--trace");
-    expect_error("collide --part nose --mass 67 --speed 1 --svg /nonexistent/dir/t.svg", "--svg");
-    expect_error("collide --part nose --mass 67 --speed 1 --json --svg /nonexistent/dir/t.svg", "/nonexistent/dir/t.svg");
-    expect_error("collide --part nose --mass 67 --speed 1 --trace build", "--trace"); /* a directory */
-    expect_error("collide --part nose --mass 67 --speed 1 --trace build/t_same.out --svg build/t_same.out", "--svg");
+    expect_error("collide --part nasal --mass 67 --speed 1 --trace /nonexistent/dir/t.csv", "--trace");
+    expect_error("collide --part nasal --mass 67 --speed 1 --svg /nonexistent/dir/t.svg", "--svg");
+    expect_error("collide --part nasal --mass 67 --speed 1 --json --svg /nonexistent/dir/t.svg", "/nonexistent/dir/t.svg");
+    expect_error("collide --part nasal --mass 67 --speed 1 --trace build", "--trace"); /* a directory */
+    expect_error("collide --part nasal --mass 67 --speed 1 --trace build/t_same.out --svg build/t_same.out", "--svg");
     /* the --trace file opened before the --svg one failed is not left behind */
     (void)remove("build/test_collide_left.csv");
-    expect_error("collide --part nose --mass 67 --speed 1 --trace build/test_collide_left.csv --svg /nonexistent/t.svg",
+    expect_error("collide --part nasal --mass 67 --speed 1 --trace build/test_collide_left.csv --svg /nonexistent/t.svg",
                  "--svg");
     IG_CHECK(access("build/test_collide_left.csv", F_OK) != 0);
 }
@@ -73,10 +73,10 @@ static void test_table_error_paths(void)
 {
     expect_error("table", "--part");
     expect_error("table --part knee", "--part");
-    expect_error("table --part nose --mass 0", "--mass");
-    expect_error("table --part nose --mass abc", "--mass");
-    expect_error("table --part nose --speed 1", "--speed");
-    expect_error("table --part nose --constrained", "--constrained");
+    expect_error("table --part nasal --mass 0", "--mass");
+    expect_error("table --part nasal --mass abc", "--mass");
+    expect_error("table --part nasal --speed 1", "--speed");
+    expect_error("table --part nasal --constrained", "--constrained");
 }
 
 static void test_collide_json_and_files(void)
@@ -106,7 +106,7 @@ static void test_collide_json_and_files(void)
         IG_CHECK_GT(lines, 100);
         fclose(f);
     }
-    rc = run("build/ig-sim table --part neck --json", out, sizeof out);
+    rc = run("build/ig-sim table --part larynx --json", out, sizeof out);
     IG_CHECK_EQ_INT(rc, 0);
     IG_CHECK(strstr(out, "\"max_safe_speed_m_s\"") != NULL);
     rc = run("build/ig-sim collide --help", out, sizeof out);
@@ -198,7 +198,7 @@ static void test_parser_directly(void)
 {
     ig_collision_cli_opts o;
     char err[256];
-    char *a1[] = {"collide", "--part", "neck", "--mass", "12", "--speed", "0.25", "--constrained", NULL};
+    char *a1[] = {"collide", "--part", "larynx", "--mass", "12", "--speed", "0.25", "--constrained", NULL};
     IG_CHECK(ig_collision_cli_parse(8, a1, false, &o, err, sizeof err));
     IG_CHECK_EQ_INT(o.part, IG_REGION_LARYNX);
     IG_CHECK_EQ_DBL(o.mass_kg, 12.0);

@@ -42,7 +42,6 @@ static const char why_accel[] = "the latency allowance is a_max x (cycle + laten
 static const char why_overspeed[] = "measured speed may exceed the clamp's target by this until the stop; more is "
                                     "a sizeable share of the allowed speed";
 
-static const char *const region_names[IG_REGION_COUNT] = {"frontal", "nasal", "larynx", "chest"};
 static const char *const contact_names[IG_CONTACT_COUNT] = {"free", "clamped"};
 
 static int name_index(const char *name, const char *const *names, int n)
@@ -53,6 +52,13 @@ static int name_index(const char *name, const char *const *names, int n)
         }
     }
     return -1;
+}
+
+/* region names: the one vocabulary of models/core/ig_body.h */
+static int region_index(const char *name)
+{
+    const ig_region r = ig_region_parse(name);
+    return (r == IG_REGION_COUNT) ? -1 : (int)r;
 }
 
 void ig_target_settings_defaults(ig_target_settings *s)
@@ -169,7 +175,7 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
     int idx = -1;
     int n = 0;
     if ((sscanf(key, "guard.%47[a-z]%n", word, &n) == 1) && (key[n] == '\0') &&
-        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        ((idx = region_index(word)) >= 0)) {
         *d = kd(T_BOOL, &m->region_guarded[idx], 0, 0);
         return true;
     }
@@ -179,13 +185,13 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
         return true;
     }
     if ((sscanf(key, "force_limit_N.%47[a-z]%n", word, &n) == 1) && (key[n] == '\0') &&
-        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        ((idx = region_index(word)) >= 0)) {
         *d = kd(T_FLOAT, &m->force_limit_N[idx], 1, 100000);
         return true;
     }
     unsigned p = 0;
     if ((sscanf(key, "zone.%u.%47[a-z]%n", &p, word, &n) == 2) && (key[n] == '\0') && (p < IG_MAX_POINTS) &&
-        ((idx = name_index(word, region_names, IG_REGION_COUNT)) >= 0)) {
+        ((idx = region_index(word)) >= 0)) {
         *d = kd(T_ZONE, &m->zone[p][idx], 0, 0);
         return true;
     }

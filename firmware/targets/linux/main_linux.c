@@ -64,10 +64,10 @@ static bool parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
     return true;
 }
 
+/* the one vocabulary (models/core/ig_body.h); "none" when no region limits */
 static const char *region_name(int8_t r)
 {
-    static const char *const names[] = {"frontal", "nasal", "larynx", "chest"};
-    return ((r >= 0) && (r < 4)) ? names[r] : "-";
+    return ig_region_name((int32_t)r);
 }
 
 static void print_status(const ig_app *app, double t_s, uint32_t overruns)
