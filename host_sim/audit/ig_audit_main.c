@@ -16,13 +16,32 @@
 #include "firmware/targets/linux/ig_config_file.h"
 #include "host_sim/audit/ig_audit_design.h"
 #include "host_sim/audit/ig_audit_log.h"
+#include "host_sim/common/ig_cli_args.h"
 
 static void usage(FILE *f)
 {
     fprintf(f, "usage: ig-audit design --robot R [--payload KG] [--tool none|default|NAME] [--model paper|iso|both]\n"
                "                       [--samples N] [--seed S] [--out DIR] [--quiet]\n"
                "       ig-audit log FILE.log --robot R [--config FILE] [--profile native|cia402] [--rate HZ]\n"
-               "                       [--out DIR] [--quiet]\n");
+               "                       [--out DIR] [--quiet]\n"
+               "  design: the configuration's allowed speeds over the workspace (docs/audit.md)\n"
+               "    --robot R        shipped robot\n"
+               "    --payload KG     payload at the flange, decimal kg\n"
+               "    --tool T         none, default or a tool NAME\n"
+               "    --model M        paper, iso or both (default)\n"
+               "    --samples N      workspace samples, decimal\n"
+               "    --seed S         random seed, decimal\n"
+               "    --out DIR        report directory (default audit-design)\n"
+               "    --quiet          no progress lines\n"
+               "  log: a candump -L log of impactguard (--log) checked cycle by cycle\n"
+               "    --robot R        the robot the log was recorded with\n"
+               "    --config FILE    the monitor's configuration file (weakened settings are flagged)\n"
+               "    --profile P      native (default) or cia402\n"
+               "    --rate HZ        the monitor's rate, 10..4000 (default 1000)\n"
+               "    --out DIR        report directory (default audit-log)\n"
+               "    --quiet          no progress lines\n"
+               "  --help, -h         this text (also after design or log)\n"
+               "Numbers are decimal; each option at most once.\n");
 }
 
 static int bad(const char *what)
@@ -31,28 +50,15 @@ static int bad(const char *what)
     return 2;
 }
 
+/* decimal only (host_sim/common/ig_cli_args.h) */
 static bool parse_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out)
 {
-    char *end = NULL;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 10);
-    if ((s[0] == '-') || (end == s) || (*end != '\0') || (errno != 0) || (v < lo) || (v > hi)) {
-        return false;
-    }
-    *out = (uint64_t)v;
-    return true;
+    return ig_args_uint(s, lo, hi, out);
 }
 
 static bool parse_double(const char *s, double lo, double hi, double *out)
 {
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if ((end == s) || (*end != '\0') || (errno != 0) || !isfinite(v) || (v < lo) || (v > hi)) {
-        return false;
-    }
-    *out = v;
-    return true;
+    return ig_args_decimal(s, lo, hi, out);
 }
 
 static int cmd_design(int argc, char **argv)
@@ -168,6 +174,10 @@ static int cmd_log(int argc, char **argv)
             quiet = true;
             continue;
         }
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
         if (v == NULL) {
             fprintf(stderr, "ig-audit log: %s: value missing\n", a);
@@ -274,6 +284,11 @@ int main(int argc, char **argv)
     if ((strcmp(argv[1], "--help") == 0) || (strcmp(argv[1], "-h") == 0)) {
         usage(stdout);
         return 0;
+    }
+    char err[256];
+    if (!ig_args_check_repeats(argc, argv, 2, "ig-audit", NULL, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
     }
     if (strcmp(argv[1], "design") == 0) {
         return cmd_design(argc, argv);

@@ -35,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host_sim/common/ig_cli_args.h"
 #include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant_lockstep.h"
 
@@ -275,6 +276,18 @@ static int write_svg(const char *path, double tol_nasal, double t_contact_free, 
     return 0;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: ig-demo [--transport auto|vcan|uml|sim] [--scenario FILE] [--human FILE] [--fast] [--svg FILE]\n"
+               "  --transport T    the run with the monitor: auto (the first that works), vcan, uml, sim\n"
+               "  --scenario FILE  the scenario (default host_sim/scenarios/demo_face.scn; in-process)\n"
+               "  --human FILE     the human (default host_sim/scenarios/human_side.txt; in-process)\n"
+               "  --fast           no real-time pacing of the live view (sim transport)\n"
+               "  --svg FILE       the plot (default build/demo/demo.svg)\n"
+               "  --help, -h       this text\n"
+               "Each option at most once.\n");
+}
+
 int main(int argc, char **argv)
 {
     const char *scn_path = "host_sim/scenarios/demo_face.scn";
@@ -283,7 +296,16 @@ int main(int argc, char **argv)
     bool fast = false;
     const char *transport = "auto";
     bool custom = false;
+    char arg_err[256];
+    if (!ig_args_check_repeats(argc, argv, 1, "ig-demo", NULL, arg_err, sizeof arg_err)) {
+        fprintf(stderr, "%s\n", arg_err);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
+        if ((strcmp(argv[i], "--help") == 0) || (strcmp(argv[i], "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
         if (i + 1 < argc && strcmp(argv[i], "--transport") == 0) {
             transport = argv[++i];
             if (strcmp(transport, "auto") != 0 && strcmp(transport, "vcan") != 0 && strcmp(transport, "uml") != 0 &&
@@ -302,8 +324,8 @@ int main(int argc, char **argv)
         } else if (i + 1 < argc && strcmp(argv[i], "--svg") == 0) {
             svg_path = argv[++i];
         } else {
-            fprintf(stderr, "ig-demo: unknown argument '%s' (--transport auto|vcan|uml|sim, --scenario FILE, "
-                            "--human FILE, --svg FILE, --fast)\n",
+            fprintf(stderr, "ig-demo: unknown argument or missing value '%s' (--transport auto|vcan|uml|sim, "
+                            "--scenario FILE, --human FILE, --svg FILE, --fast, --help)\n",
                     argv[i]);
             return 2;
         }

@@ -3,6 +3,8 @@
  * and robot effective mass (models/iso15066). */
 #include "host_sim/ig_sim/ig_sim_cmds.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include "models/iso15066/ig_iso15066.h"
 
 #include <errno.h>
@@ -98,11 +100,8 @@ int ig_sim_cmd_iso(int argc, char **argv)
     if (mass_arg == NULL) {
         return bad_mass();
     }
-    char *end = NULL;
-    errno = 0;
-    double mass = strtod(mass_arg, &end);
-    if ((end == mass_arg) || (*end != '\0') || (errno != 0) || !isfinite(mass) || (mass <= 0.0) ||
-        (mass > IG_ISO15066_MASS_MAX_KG)) {
+    double mass = 0.0; /* decimal only: host_sim/common/ig_cli_args.h */
+    if (!ig_args_decimal(mass_arg, 0.0, IG_ISO15066_MASS_MAX_KG, &mass) || (mass <= 0.0)) {
         return bad_mass();
     }
     ig_iso_region_data_d d;

@@ -19,6 +19,8 @@
  * the accepted range). */
 #include "host_sim/ig_sim/ig_sim_cmds.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include "firmware/monitor/ig_monitor.h"
 #include "models/rbd/ig_robot.h"
 
@@ -29,6 +31,19 @@
 #include <string.h>
 
 /* the one vocabulary (models/core/ig_body.h) */
+
+/* [p, end) is a decimal number, not hex or inf/nan (host_sim/common/ig_cli_args.h) */
+static bool decimal_token(const char *p, const char *end)
+{
+    char tok[64];
+    const size_t n = (size_t)(end - p);
+    if (n >= sizeof tok) {
+        return false;
+    }
+    memcpy(tok, p, n);
+    tok[n] = '\0';
+    return ig_args_decimal_syntax(tok);
+}
 static const char *region_name(int r)
 {
     return ig_region_name((int32_t)r);
@@ -92,7 +107,7 @@ static int parse_list(const char *s, double *out, int max)
         char *end = NULL;
         errno = 0;
         double v = strtod(p, &end);
-        if ((end == p) || (errno != 0) || !isfinite(v)) {
+        if ((end == p) || (errno != 0) || !isfinite(v) || !decimal_token(p, end)) {
             return -1;
         }
         out[n++] = v;
@@ -253,10 +268,7 @@ int ig_sim_cmd_limit(int argc, char **argv)
         } else if ((strcmp(a, "--dq") == 0) && has_val) {
             dq_arg = argv[++i];
         } else if ((strcmp(a, "--payload") == 0) && has_val) {
-            char *end = NULL;
-            errno = 0;
-            payload_kg = strtod(argv[++i], &end);
-            if ((end == argv[i]) || (*end != '\0') || (errno != 0) || !isfinite(payload_kg) || (payload_kg < 0.0)) {
+            if (!ig_args_decimal(argv[++i], 0.0, HUGE_VAL, &payload_kg)) {
                 fprintf(stderr, "ig-sim limit: --payload: expected a mass in kg >= 0, got '%s'\n", argv[i]);
                 return 2;
             }

@@ -13,6 +13,8 @@
  * number, a payload outside 0..IG_RBD_PAYLOAD_MAX_KG) prints one line on
  * stderr and exits 2. */
 #include "host_sim/ig_sim/ig_sim_cmds.h"
+
+#include "host_sim/common/ig_cli_args.h"
 #include "models/rbd/ig_rbd.h"
 
 #include <errno.h>
@@ -46,30 +48,7 @@ static void reflect_usage(FILE *f)
  * the count parsed, -1 for a malformed number, -2 for a non-finite one. */
 static int parse_list(const char *s, double *out, int max)
 {
-    int n = 0;
-    const char *p = s;
-    for (;;) {
-        char *end = NULL;
-        if (n >= max) {
-            return max + 1;
-        }
-        errno = 0;
-        double v = strtod(p, &end);
-        if ((end == p) || (errno == ERANGE && isfinite(v))) {
-            return -1;
-        }
-        if (!isfinite(v)) {
-            return -2;
-        }
-        out[n++] = v;
-        if (*end == '\0') {
-            return n;
-        }
-        if (*end != ',') {
-            return -1;
-        }
-        p = end + 1;
-    }
+    return ig_args_decimal_list(s, out, max); /* decimal only, host_sim/common/ig_cli_args.h */
 }
 
 static int list_error(FILE *err, const char *opt, int got, int want, int max)

@@ -2,6 +2,8 @@
  * A thin dispatcher; each subcommand is in its own cmd_*.c. */
 #include "host_sim/ig_sim/ig_sim_cmds.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include <stdio.h>
 #include <string.h>
 
@@ -38,6 +40,12 @@ int main(int argc, char **argv)
     if ((strcmp(argv[1], "--help") == 0) || (strcmp(argv[1], "-h") == 0)) {
         usage(stdout);
         return 0;
+    }
+    char err[256];
+    static const char *const repeatable[] = {"--point", NULL}; /* urdf2c: one per monitored point */
+    if (!ig_args_check_repeats(argc - 1, argv + 1, 1, "ig-sim", repeatable, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
     }
     for (size_t i = 0; i < sizeof k_subcommands / sizeof k_subcommands[0]; i++) {
         if (strcmp(argv[1], k_subcommands[i].name) == 0) {

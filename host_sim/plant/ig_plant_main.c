@@ -64,10 +64,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <limits.h>
 #include <sys/types.h>
 #include <time.h>
 
 #include "hal/ig_hal.h"
+#include "host_sim/common/ig_cli_args.h"
 #include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant.h"
 #include "host_sim/plant/ig_plant_canio.h"
@@ -82,12 +84,43 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
+static void print_usage(FILE *f)
+{
+    fprintf(f, "usage: ig-plant --can IFACE --robot R --scenario FILE [--human FILE|default] [--seed N]\n"
+               "                [--profile native|cia402] [--fd] [--monitor-pid PID] [--pace rt|sync]\n"
+               "                [--answer-timeout-ms N] [--sync-id HEX] [--end-after-stop-ms N] [--trace FILE]\n"
+               "                [--view] [--quiet] [--ext-window T,D] [--ext-replace-state] [--ext-signal FILE]\n"
+               "                [--expect-stop-ms X]\n"
+               "       ig-plant --forge spoof|crc|counter_jump --robot R --count N\n"
+               "  --can IFACE              SocketCAN interface shared with impactguard\n"
+               "  --robot R                shipped robot (or 'robot NAME' in the scenario)\n"
+               "  --scenario FILE          the scenario (docs/simulator.md)\n"
+               "  --human FILE|default     where the seated human's regions are\n"
+               "  --seed N                 random seed, 0..2^64-1 (default: the scenario's)\n"
+               "  --profile native|cia402  the monitor's profile (the same as impactguard's)\n"
+               "  --fd                     CAN FD frames\n"
+               "  --monitor-pid PID        the monitor's pid, for the stall_monitor fault\n"
+               "  --pace rt|sync           real-time deadlines, or the plant as SYNC time master\n"
+               "  --answer-timeout-ms N    sync: longest wait for the monitor's answer, 1..60000\n"
+               "  --sync-id HEX            sync: the SYNC id, 0..7FF (default 080)\n"
+               "  --end-after-stop-ms N    end N ms (simulated) after the safe stop, 0..600000\n"
+               "  --trace FILE             one CSV line per cycle\n"
+               "  --view                   the demo's live line every 20 cycles\n"
+               "  --quiet                  only the result line\n"
+               "  --ext-window T,D         simulated [T, T+D) s is an outside fault window\n"
+               "  --ext-replace-state      in the window, leave the joint-state frame to the injector\n"
+               "  --ext-signal FILE        created while the window lasts\n"
+               "  --expect-stop-ms X       expect the safe stop within X ms of the first fault, 1..60000\n"
+               "  --forge KIND             print --count N frames for an injector (cansend syntax)\n"
+               "  --count N                frames for --forge, 1..100000\n"
+               "  --help, -h               this text\n"
+               "Numbers are decimal (the id hex); each option at most once.\n");
+}
+
 static int usage(const char *msg)
 {
     fprintf(stderr, "ig-plant: %s\n", msg);
-    fprintf(stderr, "usage: ig-plant --can IFACE --robot R --scenario FILE [--human FILE|default] [--seed N] "
-                    "[--profile native|cia402] [--fd] [--monitor-pid PID] [--pace rt|sync] [--answer-timeout-ms N] "
-                    "[--sync-id HEX] [--end-after-stop-ms N] [--trace FILE] [--view] [--quiet]\n");
+    print_usage(stderr);
     return 2;
 }
 
@@ -163,15 +196,20 @@ static bool is_foreign(const ig_can_frame *f)
            f->id == IG_NATIVE_ID_FAULT_RESET;
 }
 
+/* decimal digits only, or hex for base 16 (host_sim/common/ig_cli_args.h) */
 static bool parse_ulong(const char *v, unsigned long lo, unsigned long hi, int base, unsigned long *out)
 {
-    char *end = NULL;
-    errno = 0;
-    unsigned long x = strtoul(v, &end, base);
-    if (end == v || *end != '\0' || errno != 0 || x < lo || x > hi || v[0] == '-') {
+    uint64_t x = 0u;
+    uint32_t h = 0u;
+    if (base == 16) {
+        if (!ig_args_hex(v, (uint32_t)hi, &h) || (h < lo)) {
+            return false;
+        }
+        x = h;
+    } else if (!ig_args_uint(v, lo, hi, &x)) {
         return false;
     }
-    *out = x;
+    *out = (unsigned long)x;
     return true;
 }
 
@@ -213,9 +251,18 @@ int main(int argc, char **argv)
     bool ext_replace_state = false;
     const char *ext_signal = NULL;
     bool ext_signalled = false;
+    char arg_err[256];
+    if (!ig_args_check_repeats(argc, argv, 1, "ig-plant", NULL, arg_err, sizeof arg_err)) {
+        fprintf(stderr, "%s\n", arg_err);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            print_usage(stdout);
+            return 0;
+        }
         if (strcmp(a, "--fd") == 0) {
             fd = true;
             continue;
@@ -257,10 +304,13 @@ int main(int argc, char **argv)
                 return usage("--count: expected 1..100000");
             }
         } else if (strcmp(a, "--ext-window") == 0) {
-            if (sscanf(v, "%lf,%lf", &ext_at_s, &ext_for_s) != 2 || !(ext_at_s >= 0.0) || !(ext_for_s > 0.0) ||
-                ext_at_s > 3600.0 || ext_for_s > 60.0) {
+            double td[2] = {0.0, 0.0};
+            if (ig_args_decimal_list(v, td, 2) != 2 || !(td[0] >= 0.0) || !(td[1] > 0.0) || td[0] > 3600.0 ||
+                td[1] > 60.0) {
                 return usage("--ext-window: expected T,D in seconds (0 <= T <= 3600, 0 < D <= 60)");
             }
+            ext_at_s = td[0];
+            ext_for_s = td[1];
         } else if (strcmp(a, "--ext-signal") == 0) {
             ext_signal = v;
         } else if (strcmp(a, "--expect-stop-ms") == 0) {
@@ -292,19 +342,16 @@ int main(int argc, char **argv)
             }
             end_after_stop_ms = (long)x;
         } else if (strcmp(a, "--seed") == 0) {
-            char *end = NULL;
-            unsigned long long s = strtoull(v, &end, 10);
-            if (end == v || *end != '\0') {
+            if (!ig_args_uint(v, 0u, UINT64_MAX, &seed)) {
                 return usage("--seed: expected a whole number in [0, 2^64)");
             }
-            seed = (uint64_t)s;
             seed_given = true;
         } else if (strcmp(a, "--monitor-pid") == 0) {
-            char *end = NULL;
-            monitor_pid = strtol(v, &end, 10);
-            if (end == v || *end != '\0' || monitor_pid <= 1) {
+            uint64_t pid = 0u;
+            if (!ig_args_uint(v, 2u, (uint64_t)LONG_MAX, &pid)) {
                 return usage("--monitor-pid: expected a process id > 1");
             }
+            monitor_pid = (long)pid;
         } else {
             char m[128];
             snprintf(m, sizeof m, "unknown option '%s'", a);

@@ -1,6 +1,8 @@
 /* CLI helpers for ig-sim collide / table; contracts in ig_collision_cli.h. */
 #include "models/collision/ig_collision_cli.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -29,17 +31,7 @@ bool ig_collision_cli_part(const char *s, ig_region *out, bool *old_spelling)
 
 bool ig_collision_cli_number(const char *s, double lo, double hi, double *out)
 {
-    if ((s == NULL) || (*s == '\0')) {
-        return false;
-    }
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if ((errno != 0) || (end == s) || (*end != '\0') || !isfinite(v) || (v < lo) || (v > hi)) {
-        return false;
-    }
-    *out = v;
-    return true;
+    return ig_args_decimal(s, lo, hi, out); /* decimal only: "0x10" is not 16 kg */
 }
 
 bool ig_collision_cli_parse(int argc, char **argv, bool table_mode, ig_collision_cli_opts *o, char *err,

@@ -60,9 +60,10 @@ static void test_json_matches_library(void)
     IG_CHECK_REL(json_number(r.out, "transient_force_N"), 280.0, 1e-12);
     IG_CHECK_REL(json_number(r.out, "spring_N_m"), 25000.0, 1e-12);
     IG_CHECK(strstr(r.out, "\"transient_permitted\":true") != NULL);
-    run("--region nose --mass 4 --json", &r);
+    run("--region nasal --mass 4 --json", &r);
     IG_CHECK_EQ_INT(r.status, 0);
-    IG_CHECK(strstr(r.out, "\"region\":\"face\"") != NULL);
+    IG_CHECK(strstr(r.out, "\"region\":\"nasal\"") != NULL); /* the one vocabulary ... */
+    IG_CHECK(strstr(r.out, "\"iso_region\":\"face\"") != NULL); /* ... and its ISO/TS 15066 region */
     IG_CHECK(strstr(r.out, "\"transient_permitted\":false") != NULL);
     IG_CHECK_REL(json_number(r.out, "v_max_transient_m_s"), json_number(r.out, "v_max_quasi_static_m_s"), 1e-12);
 }
@@ -70,11 +71,11 @@ static void test_json_matches_library(void)
 static void test_text_output(void)
 {
     run_result r;
-    run("--region face --mass 4", &r);
+    run("--region nasal --mass 4", &r);
     IG_CHECK_EQ_INT(r.status, 0);
     IG_CHECK(strstr(r.out, "not permissible") != NULL);
     IG_CHECK(strstr(r.out, "A.3.2") != NULL);
-    run("--region neck --mass 12", &r);
+    run("--region larynx --mass 12", &r);
     IG_CHECK_EQ_INT(r.status, 0);
     IG_CHECK(strstr(r.out, "transient") != NULL);
     run("--help", &r);

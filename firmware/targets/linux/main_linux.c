@@ -27,6 +27,7 @@
 #include "firmware/targets/linux/ig_config_file.h"
 #include "firmware/targets/linux/ig_tick_sync.h"
 #include "hal/linux/ig_hal_linux.h"
+#include "host_sim/common/ig_cli_args.h"
 #include "models/rbd/ig_robot.h"
 
 static volatile sig_atomic_t g_stop_signal = 0;
@@ -40,7 +41,20 @@ static void usage(FILE *fp)
 {
     fprintf(fp, "usage: impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402] [--config FILE]\n"
                 "                   [--log FILE] [--quiet] [--cycles N] [--tick timer|sync] [--tick-timeout-ms N]\n"
-                "                   [--sync-id HEX]\n");
+                "                   [--sync-id HEX]\n"
+                "  --can IFACE           SocketCAN interface (can0, vcan0)\n"
+                "  --robot R             shipped robot description (panda, iiwa14, ur5e, ...)\n"
+                "  --rate HZ             cycle rate, 10..4000 Hz (default 1000)\n"
+                "  --profile P           native (default) or cia402\n"
+                "  --config FILE         key = value settings (docs/configuration.md)\n"
+                "  --log FILE            every frame in and out, candump -L format\n"
+                "  --quiet               no status line\n"
+                "  --cycles N            safe stop after N cycles, 1..4000000000\n"
+                "  --tick timer|sync     cycle per timer tick (default) or per received SYNC\n"
+                "  --tick-timeout-ms N   --tick sync: timer fallback after N ms without SYNC, 1..60000\n"
+                "  --sync-id HEX         --tick sync: the cycle-start id, 0..7FF (default 080)\n"
+                "  --help, -h            this text\n"
+                "Numbers are decimal (the ids hex); each option at most once.\n");
 }
 
 static int fail2(const char *msg)
@@ -49,19 +63,10 @@ static int fail2(const char *msg)
     return 2;
 }
 
+/* decimal digits only (host_sim/common/ig_cli_args.h) */
 static bool parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
 {
-    if ((s == NULL) || (*s == '\0') || (*s == '-') || (*s == '+')) {
-        return false;
-    }
-    char *end = NULL;
-    errno = 0;
-    const unsigned long v = strtoul(s, &end, 10);
-    if ((*end != '\0') || (errno != 0) || (v < lo) || (v > hi)) {
-        return false;
-    }
-    *out = (uint32_t)v;
-    return true;
+    return ig_args_u32(s, lo, hi, out);
 }
 
 /* the one vocabulary (models/core/ig_body.h); "none" when no region limits */
@@ -98,6 +103,11 @@ int main(int argc, char **argv)
     bool quiet = false;
     bool tick_sync = false;
     uint32_t tick_timeout_ms = 1000u, sync_id = IG_TICK_SYNC_ID_DEFAULT;
+    char arg_err[256];
+    if (!ig_args_check_repeats(argc, argv, 1, "impactguard", NULL, arg_err, sizeof arg_err)) {
+        fprintf(stderr, "%s\n", arg_err);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const bool has_val = (i + 1) < argc;
@@ -133,13 +143,9 @@ int main(int argc, char **argv)
                 return fail2("--tick-timeout-ms: must be an integer 1..60000 (ms)");
             }
         } else if ((strcmp(a, "--sync-id") == 0) && has_val) {
-            char *end = NULL;
-            const char *v = argv[++i];
-            const unsigned long id = strtoul(v, &end, 16);
-            if ((*v == '\0') || (*end != '\0') || (*v == '-') || (id > 0x7FFu)) {
+            if (!ig_args_hex(argv[++i], 0x7FFu, &sync_id)) {
                 return fail2("--sync-id: must be an 11-bit id in hex, 0..7FF");
             }
-            sync_id = (uint32_t)id;
         } else if ((strcmp(a, "--cycles") == 0) && has_val) {
             if (!parse_u32(argv[++i], 1u, 4000000000u, &max_cycles)) {
                 char m[160];
