@@ -88,68 +88,12 @@ static uint8_t div_ceil_u8(uint8_t a, uint8_t b)
 }
 
 /* Bus load of the whole cyclic traffic, against the 70 % guideline. */
-static ig_status check_bus_load(const ig_app_config *cfg, uint8_t n_joints, uint8_t n_points,
-                                ig_busload_result *res)
+static ig_status check_bus_load(const ig_app_config *cfg, ig_app_bus_load_result *res)
 {
-    const uint32_t rate_hz = 1000000u / cfg->cycle_us;
-    ig_busload_bus bus;
-    bus.nominal_bps = cfg->bus.nominal_bps;
-    bus.data_bps = cfg->bus.fd ? cfg->bus.data_bps : 0u;
-    ig_status st;
-    if (cfg->profile == IG_APP_PROFILE_NATIVE) {
-        ig_busload_native_config nc;
-        nc.bus = bus;
-        nc.fd = cfg->bus.fd;
-        nc.n_joints = n_joints;
-        nc.n_points = n_points;
-        nc.cycle_hz = rate_hz;
-        nc.diag_every_n_cycles = cfg->diag_every_n_cycles;
-        nc.heartbeat_every_n_cycles = cfg->heartbeat_every_n_cycles;
-        st = ig_busload_native(&nc, res);
-    } else {
-        ig_busload_cia402_config cc;
-        cc.bus = bus;
-        cc.n_joints = n_joints;
-        cc.cycle_hz = rate_hz;
-        cc.with_native_status = true;
-        cc.heartbeat_every_n_cycles = cfg->heartbeat_every_n_cycles;
-        st = ig_busload_cia402(&cc, res);
-        if (st == IG_OK) {
-            /* plus the controller's native velocity requests, which
-             * ig_busload_cia402 does not count */
-            ig_busload_acc acc;
-            ig_busload_acc_init(&acc);
-            acc.busy_ns_per_s = res->busy_ns_per_s;
-            acc.frames_per_s = res->frames_per_s;
-            ig_busload_frame fr;
-            fr.len = IG_NATIVE_LEN_CLASSIC;
-            fr.eff = false;
-            fr.fd = false;
-            fr.brs = false;
-            st = ig_busload_acc_add(&acc, &bus, &fr, rate_hz * div_ceil_u8(n_joints, IG_NATIVE_JOINTS_PER_GROUP));
-            if (st == IG_OK) {
-                res->busy_ns_per_s = acc.busy_ns_per_s;
-                res->frames_per_s = acc.frames_per_s;
-                res->load_ppm = ig_busload_acc_ppm(&acc);
-                res->within_guideline = res->load_ppm <= IG_BUSLOAD_GUIDELINE_PPM;
-            }
-        }
-    }
-    if (st != IG_OK) {
+    if (ig_app_bus_load(cfg, res) != IG_OK) {
         return IG_E_CONFIG;
     }
-    return ig_busload_check(res);
-}
-
-static uint8_t popcount_points(uint8_t mask, uint8_t n_points)
-{
-    uint8_t c = 0u;
-    for (uint8_t p = 0u; p < IG_APP_MAX_POINTS; p++) {
-        if ((p < n_points) && ((mask & (uint8_t)(1u << p)) != 0u)) {
-            c++;
-        }
-    }
-    return c;
+    return (res->worst_ppm <= IG_BUSLOAD_GUIDELINE_PPM) ? IG_OK : IG_E_CONFIG;
 }
 
 static void add_filter(ig_hal_can_filter *f, uint8_t *n, uint32_t id)
@@ -176,6 +120,19 @@ static uint8_t build_filters(const ig_app_config *cfg, uint8_t n_joints, ig_hal_
     } else {
         for (uint8_t j = 0u; j < n_joints; j++) {
             add_filter(f, &n, cfg->cia402.joint[j].tpdo_id);
+            if (cfg->cia402.joint[j].status_tpdo_id != 0u) {
+                add_filter(f, &n, cfg->cia402.joint[j].status_tpdo_id);
+            }
+            if (cfg->cia402_gateway) {
+                add_filter(f, &n, cfg->cia402.joint[j].rpdo_id); /* the controller's command */
+            }
+        }
+        if ((cfg->cia402.heartbeat_consumer_ms != 0u) && (n < IG_HAL_MAX_FILTERS)) {
+            /* every CiA 301 heartbeat 0x700..0x77F in one filter */
+            f[n].id = IG_CIA402_HEARTBEAT_BASE;
+            f[n].mask = 0x780u;
+            f[n].eff = false;
+            n++;
         }
     }
     for (uint8_t g = 0u; g < div_ceil_u8(n_joints, IG_NATIVE_JOINTS_PER_GROUP); g++) {
@@ -235,11 +192,10 @@ ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal)
         app->init_error = IG_APP_INIT_MONITOR;
         return st;
     }
-    ig_busload_result load;
-    load.load_ppm = 0u;
-    const ig_status lst =
-        check_bus_load(cfg, app->n_joints, popcount_points(cfg->monitor.point_mask, app->n_points), &load);
-    app->bus_load_ppm = load.load_ppm;
+    ig_app_bus_load_result load;
+    load.worst_ppm = 0u;
+    const ig_status lst = check_bus_load(cfg, &load);
+    app->bus_load_ppm = load.worst_ppm;
     if (lst != IG_OK) {
         app->init_error = IG_APP_INIT_BUS_LOAD;
         return IG_E_CONFIG;
@@ -251,6 +207,8 @@ ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal)
     for (uint8_t j = 0u; j < IG_APP_MAX_JOINTS; j++) {
         ig_cia402_xcheck_init(&app->xcheck[j]);
     }
+    ig_drive_sup_init(&app->drive_sup, (cfg->profile == IG_APP_PROFILE_CIA402) ? &cfg->cia402 : NULL, cfg->cycle_us,
+                      cfg->monitor.stale_cycles);
     ig_monitor_inputs_clear(&app->in);
     app->cfg = cfg;
     app->hal = hal;
@@ -430,10 +388,37 @@ static void handle_native(ig_app *app, const ig_can_frame *f)
     }
 }
 
+/* Gateway: the controller's target-velocity RPDO is the command (drive
+ * units -> rad/s with the joint's scaling). True if f was one. */
+static bool handle_gateway_command(ig_app *app, const ig_can_frame *f)
+{
+    uint8_t j = 0u;
+    float dq = 0.0f;
+    const ig_status st = ig_cia402_decode_target_velocity(&app->cfg->cia402, f, &j, &dq);
+    if (st == IG_E_UNSUPPORTED) {
+        return false;
+    }
+    if ((st != IG_OK) || (j >= app->n_joints)) {
+        count_decode_error(app, (st == IG_OK) ? IG_E_RANGE : st);
+    } else if (!app->forced_stop) {
+        app->in.dq_cmd_rad_s[j] = dq;
+        app->in.cmd_age_cycles[j] = 0u;
+    } else {
+        /* forced stop: requests are no longer applied */
+    }
+    return true;
+}
+
 static void handle_cia402(ig_app *app, const ig_can_frame *f)
 {
+    if (ig_drive_sup_frame(&app->drive_sup, f)) {
+        return; /* heartbeat or statusword: supervision only */
+    }
     ig_cia402_joint_sample s;
     const ig_status st = ig_cia402_decode_tpdo(&app->cfg->cia402, f, &s);
+    if ((st == IG_E_UNSUPPORTED) && app->cfg->cia402_gateway && handle_gateway_command(app, f)) {
+        return;
+    }
     if (st == IG_E_UNSUPPORTED) {
         handle_native(app, f); /* requests, config and resets are native */
         return;
@@ -447,6 +432,11 @@ static void handle_cia402(ig_app *app, const ig_can_frame *f)
     if (xc == IG_E_RANGE) {
         /* velocity disagrees with the change of position: not applied */
         app->counters.rx_out_of_range++;
+        return;
+    }
+    if (!ig_drive_sup_ready(&app->drive_sup, s.joint)) {
+        /* a drive not Operational, faulted or silent: its data is not used */
+        app->counters.rx_drive_not_ready++;
         return;
     }
     app->in.q_rad[s.joint] = s.q_rad;
@@ -722,6 +712,10 @@ void ig_app_cycle(ig_app *app)
 
     age_inputs(app);
     receive_all(app);
+    if (cfg->profile == IG_APP_PROFILE_CIA402) {
+        ig_drive_sup_cycle(&app->drive_sup);
+        app->in.external_fault = ig_drive_sup_fault(&app->drive_sup);
+    }
 
     /* a fault reset at an active bus clears the app's own latches */
     if (app->in.fault_reset_request && (app->bus_state < IG_HAL_BUS_OFF) && !app->forced_stop) {

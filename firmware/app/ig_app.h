@@ -38,7 +38,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "firmware/app/ig_drive_supervision.h"
 #include "firmware/monitor/ig_monitor.h"
+#include "firmware/protocol/ig_busload.h"
 #include "firmware/protocol/ig_cia402.h"
 #include "firmware/protocol/ig_native.h"
 #include "hal/ig_hal.h"
@@ -74,6 +76,7 @@ typedef struct {
     uint32_t bus_off_events;
     uint32_t watchdog_kicks;
     uint32_t stop_output_mismatch; /* read-back differed from the request */
+    uint32_t rx_drive_not_ready;   /* CIA402: a TPDO of a drive the supervision does not find ready: not applied */
 } ig_app_counters;
 
 /* Everything one app instance is configured with. Fill with
@@ -102,6 +105,10 @@ typedef struct {
     ig_monitor_config monitor;         /* monitor.robot gives the joint count */
     ig_cia402_config cia402;           /* CIA402 only; n_joints must match the robot */
     ig_cia402_xcheck_limits cia402_xcheck;
+    /* CIA402 gateway (ig_gateway.h): the motion controller's command is
+     * its own target-velocity RPDO (cia402.joint[j].rpdo_id, received on
+     * the controller segment) instead of native VEL_REQUEST frames. */
+    bool cia402_gateway;
 } ig_app_config;
 
 /* Why ig_app_init refused (for a one-line message naming the cause). */
@@ -148,6 +155,7 @@ typedef struct {
     uint32_t cycle;
     uint32_t uptime_ms;     /* heartbeat uptime, saturating */
     uint32_t uptime_rem_us; /* below 1 ms */
+    ig_drive_sup drive_sup; /* CIA402: heartbeats, NMT states, statuswords */
 } ig_app;
 
 
@@ -173,6 +181,21 @@ ig_status ig_app_config_default(ig_app_config *cfg, const ig_robot_desc *robot, 
  * until the first cycle has run with valid inputs. app keeps pointers to cfg
  * and hal: both must outlive it. On error app is unusable. */
 ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal);
+
+/* Worst-case cyclic bus load of cfg (the figure ig_app_init judges; one
+ * source for the binary, ig-proto-busload and the docs' tables):
+ * NATIVE: ig_busload_native; CIA402 on one bus: ig_busload_cia402 with the
+ * controller's native requests; CIA402 gateway: ig_busload_cia402_gateway
+ * (both segments). Monitored points = the point mask's points.
+ * segments = 1 (ctl = the bus) or 2 (ctl, drv); worst_ppm the higher.
+ * IG_E_ARG (NULL, counts), IG_E_CONFIG (bus rates). */
+typedef struct {
+    ig_busload_result ctl;
+    ig_busload_result drv;
+    uint8_t segments;
+    uint32_t worst_ppm;
+} ig_app_bus_load_result;
+ig_status ig_app_bus_load(const ig_app_config *cfg, ig_app_bus_load_result *r);
 
 /* Record what tick_wait reported (overruns are counted and passed to the
  * monitor as a timing fault input). Optional for lockstep callers. */

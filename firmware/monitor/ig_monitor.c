@@ -498,6 +498,10 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
         }
     } else if (running && v.all_meas_lost) {
         enter_fault_cat0(s, IG_MONITOR_FAULT_DATA_LOSS, &n_tr);
+    } else if (running && (inp->external_fault != IG_MONITOR_FAULT_NONE)) {
+        /* a drive that cannot be commanded or reports a fault: the
+         * controlled stop would rely on it */
+        enter_fault_cat0(s, inp->external_fault, &n_tr);
     } else if (s->state == IG_MONITOR_RUN) {
         /* category 1 */
         if (s->input_fault_run > (uint32_t)cfg->input_fault_cycles) {

@@ -95,6 +95,10 @@ typedef enum {
     IG_MONITOR_FAULT_INTERNAL = 17,          /* ig_assert_failed() */
     IG_MONITOR_FAULT_MODEL = 18,             /* rigid-body model failed (e.g. IG_E_NOT_PD) */
     IG_MONITOR_FAULT_NOT_INITIALISED = 19,   /* step called on a state init never accepted */
+    /* reported by the app's drive supervision (inputs.external_fault) */
+    IG_MONITOR_FAULT_DRIVE_HEARTBEAT = 20,   /* a drive's CiA 301 heartbeat (or statusword PDO) missed the consumer time */
+    IG_MONITOR_FAULT_DRIVE_NMT = 21,         /* a drive left NMT Operational */
+    IG_MONITOR_FAULT_DRIVE_FAULT = 22,       /* a drive's statusword reports a fault (CiA 402 bit 3) */
     /* configuration faults (ig_monitor_init), each names the field */
     IG_MONITOR_FAULT_CFG_NULL = 32,              /* cfg or state pointer NULL */
     IG_MONITOR_FAULT_CFG_ROBOT = 33,             /* robot: NULL or refused by ig_rbd_model_init_f */
@@ -203,6 +207,10 @@ typedef struct {
     bool payload_request;                /* a payload request arrived this cycle */
     ig_monitor_payload payload;
     bool fault_reset_request;            /* reset request arrived this cycle */
+    /* A category-0 fault found outside the monitor (the app's drive
+     * supervision, IG_MONITOR_FAULT_DRIVE_*), NONE if there is none. Acted
+     * on in RUN and SAFE_STOP: FAULT at once with this code. */
+    ig_monitor_fault external_fault;
 } ig_monitor_inputs;
 
 /* ---- outputs ------------------------------------------------------------- */

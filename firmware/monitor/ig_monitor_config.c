@@ -234,6 +234,9 @@ const char *ig_monitor_fault_name(ig_monitor_fault f)
     case IG_MONITOR_FAULT_INTERNAL: n = "internal"; break;
     case IG_MONITOR_FAULT_MODEL: n = "model"; break;
     case IG_MONITOR_FAULT_NOT_INITIALISED: n = "not_initialised"; break;
+    case IG_MONITOR_FAULT_DRIVE_HEARTBEAT: n = "drive_heartbeat"; break;
+    case IG_MONITOR_FAULT_DRIVE_NMT: n = "drive_nmt"; break;
+    case IG_MONITOR_FAULT_DRIVE_FAULT: n = "drive_fault"; break;
     case IG_MONITOR_FAULT_CFG_NULL: n = "cfg_null"; break;
     case IG_MONITOR_FAULT_CFG_ROBOT: n = "cfg_robot"; break;
     case IG_MONITOR_FAULT_CFG_POINT_MASK: n = "cfg_point_mask"; break;

@@ -1,12 +1,28 @@
 #!/usr/bin/python3
-"""Writes firmware/impactguard.dbc from the native-profile layout table below.
+"""Writes firmware/impactguard.dbc from the native-profile layout table below
+and the code's own definitions.
 
 The layout mirrors firmware/protocol/ig_native.h (and the CiA 402 defaults of
-ig_cia402.h); tests/integration/test_dbc_canmatrix.sh checks that the DBC
-decodes frames made by the C codecs to the values the C code meant, and that
-the checked-in DBC equals this script's output.
-Usage: gen_dbc.py [OUT]   (default: stdout)"""
+ig_cia402.h). The value tables (fault codes, states, stop categories,
+regions, limiting points, payload/config results, NMT states) and the cycle
+times come from the C code: build/ig-proto-dbcinfo prints them (from
+ig_monitor_fault_name, ig_monitor_state_name, the enums and
+ig_app_config_default), so a new fault code or a renamed region reaches the
+DBC when it is regenerated; tests/integration/test_dbc_canmatrix.sh checks
+that the DBC decodes frames made by the C codecs to the values the C code
+meant, and that the checked-in DBC equals this script's output.
+Usage: gen_dbc.py [OUT] [--dbcinfo PROGRAM]   (default: stdout, build/ig-proto-dbcinfo)"""
+import json
+import os
+import subprocess
 import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def load_info(prog):
+    out = subprocess.run([prog], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
 
 S, U = "-", "+"  # signed, unsigned
 
@@ -110,15 +126,38 @@ for node, name, sender in ((0, "Heartbeat_Monitor", "Monitor"), (1, "Heartbeat_C
     add(0x170 + node, name, 8, False, sender, "Heartbeat of node %d." % node, [
         ("NodeState", 16, 8, U, 1, 0, 0, 255, ""), ("Uptime", 24, 32, U, 1, 0, 0, 4294967295, "ms"),
         ("ProtocolVersion", 56, 8, U, 1, 0, 1, 1, "")])
-cia = []
+cia = []  # (id, name, len, fd, sender, comment, signals, cycle kind)
 for n in range(1, 8):
     cia.append((0x280 + n, "CiA402_TPDO2_Node%d" % n, 8, False, "Drives",
                 "CiA 402 TPDO2 of node %d (default mapping); raw drive units, scaling per joint." % n,
                 [("PositionActual_6064", 0, 32, S, 1, 0, -2147483648, 2147483647, "counts"),
-                 ("VelocityActual_606C", 32, 32, S, 1, 0, -2147483648, 2147483647, "vel.units")]))
+                 ("VelocityActual_606C", 32, 32, S, 1, 0, -2147483648, 2147483647, "vel.units")], "cycle"))
     cia.append((0x300 + n, "CiA402_RPDO2_Node%d" % n, 4, False, "Monitor",
-                "CiA 402 RPDO2 of node %d: target velocity (clamped command), raw drive units." % n,
-                [("TargetVelocity_60FF", 0, 32, S, 1, 0, -2147483648, 2147483647, "vel.units")]))
+                "CiA 402 RPDO2 of node %d: target velocity (clamped command; in gateway mode the controller's request on the controller segment), raw drive units." % n,
+                [("TargetVelocity_60FF", 0, 32, S, 1, 0, -2147483648, 2147483647, "vel.units")], "cycle"))
+    cia.append((0x180 + n, "CiA402_TPDO1_Node%d" % n, 2, False, "Drives",
+                "CiA 402 TPDO1 of node %d (gateway defaults): statusword; bit 3 = fault (drive supervision)." % n,
+                [("Statusword_6041", 0, 16, U, 1, 0, 0, 65535, "")], "cycle"))
+    cia.append((0x200 + n, "CiA402_RPDO1_Node%d" % n, 2, False, "Controller",
+                "CiA 402 RPDO1 of node %d (gateway defaults): controlword, forwarded unchanged to the drive segment." % n,
+                [("Controlword_6040", 0, 16, U, 1, 0, 0, 65535, "")], "cycle"))
+    cia.append((0x700 + n, "CiA301_Heartbeat_Node%d" % n, 1, False, "Drives",
+                "CiA 301 heartbeat of node %d: NMT state; supervised against the consumer heartbeat time." % n,
+                [("NmtState", 0, 7, U, 1, 0, 0, 127, "")], "drive_heartbeat"))
+cia.append((0x080, "CiA301_SYNC", 0, False, "Controller",
+            "CiA 301 SYNC (length 0): starts each cycle; in gateway mode forwarded to the drive segment after the clamped RPDOs.",
+            [], "cycle"))
+
+# cycle kind of each native message (by name prefix); None = event frame
+CYCLE_OF = [("Status", "cycle"), ("VelClamped", "cycle"), ("JointState", "cycle"), ("VelRequest", "cycle"),
+            ("Diag", "diag"), ("Heartbeat_", "heartbeat")]
+
+
+def cycle_kind(name):
+    for prefix, kind in CYCLE_OF:
+        if name.startswith(prefix):
+            return kind
+    return None
 
 
 def num(v):
@@ -128,24 +167,30 @@ def num(v):
     return str(v)
 
 
-def render():
+def render(info):
     out = ['VERSION "impactguard native profile 1"', "", "", "NS_ :",
            "\tNS_DESC_", "\tCM_", "\tBA_DEF_", "\tBA_", "\tVAL_", "\tCAT_DEF_", "\tCAT_", "\tFILTER", "\tBA_DEF_DEF_",
            "\tEV_DATA_", "\tENVVAR_DATA_", "\tSGTYPE_", "\tSGTYPE_VAL_", "\tBA_DEF_SGTYPE_", "\tBA_SGTYPE_",
            "\tSIG_TYPE_REF_", "\tVAL_TABLE_", "\tSIG_GROUP_", "\tSIG_VALTYPE_", "\tSIGTYPE_VALTYPE_",
            "\tBO_TX_BU_", "\tBA_DEF_REL_", "\tBA_REL_", "\tBA_DEF_DEF_REL_", "\tBU_SG_REL_", "\tBU_EV_REL_",
            "\tBU_BO_REL_", "\tSG_MUL_VAL_", "", "BS_:", "", "BU_: Monitor Controller Drives", "", ""]
-    allm = msgs + cia
+    allm = [m + (cycle_kind(m[1]),) for m in msgs] + cia
     recv = {"Monitor": "Controller,Drives", "Controller": "Monitor", "Drives": "Monitor"}
-    for (i, name, ln, fd, sender, comment, sigs) in allm:
+    for (i, name, ln, fd, sender, comment, sigs, kind) in allm:
         out.append("BO_ %d %s: %d %s" % (i, name, ln, sender))
         for (sn, start, length, sign, f, o, lo, hi, unit) in sigs:
             out.append(' SG_ %s : %d|%d@1%s (%s,%s) [%s|%s] "%s" %s' %
                        (sn, start, length, sign, num(f), num(o), num(lo), num(hi), unit, recv[sender]))
         out.append("")
     out.append("")
-    for (i, name, ln, fd, sender, comment, sigs) in allm:
-        out.append('CM_ BO_ %d "%s";' % (i, comment))
+    period = {"cycle": info["cycle_ms"], "diag": info["diag_ms"], "heartbeat": info["heartbeat_ms"],
+              "drive_heartbeat": info["drive_heartbeat_ms"]}
+    for (i, name, ln, fd, sender, comment, sigs, kind) in allm:
+        when = (" Cycle time %d ms at the default %d Hz (scales with --rate)." % (period[kind], info["rate_hz"])
+                if kind in ("cycle", "diag", "heartbeat") else
+                " Every %d ms (the drives' producer heartbeat time, gateway default)." % period[kind]
+                if kind else " Event frame.")
+        out.append('CM_ BO_ %d "%s%s";' % (i, comment, when))
     for (i, name, ln, fd, sender, comment, sigs) in msgs:
         out.append('CM_ SG_ %d CRC "E2E profile-11 style CRC-8 SAE J1850 over data ID 0x%04X (both bytes, low first) and bytes 1..%d";'
                    % (i, 0x4000 + i, ln - 1))
@@ -157,24 +202,45 @@ def render():
     out.append('BA_DEF_DEF_ "VFrameFormat" "StandardCAN";')
     out.append('BA_DEF_DEF_ "CANFD_BRS" "0";')
     out.append('BA_DEF_DEF_ "GenMsgCycleTime" 0;')
-    for (i, name, ln, fd, sender, comment, sigs) in allm:
+    for (i, name, ln, fd, sender, comment, sigs, kind) in allm:
+        if kind:
+            out.append('BA_ "GenMsgCycleTime" BO_ %d %d;' % (i, period[kind]))
+    for (i, name, ln, fd, sender, comment, sigs, kind) in allm:
         if fd:
             out.append('BA_ "VFrameFormat" BO_ %d 14;' % i)
             out.append('BA_ "CANFD_BRS" BO_ %d 1;' % i)
-    out.append('VAL_ 256 State 0 "START_UP" 1 "RUN" 2 "SAFE_STOP" 3 "FAULT" ;')
-    out.append('VAL_ 256 StopCategory 0 "None" 1 "Cat0" 2 "Cat1" ;')
-    out.append('VAL_ 256 LimitingRegion 0 "Frontal" 1 "Nasal" 2 "Larynx" 3 "Chest" 15 "None" ;')
-    out.append('VAL_ 256 PayloadStatus 0 "None" 1 "Applied" 2 "RefusedMoving" 3 "RefusedRange" ;')
-    out.append('VAL_ 337 Result 0 "None" 1 "Applied" 2 "RefusedMoving" 3 "RefusedRange" ;')
-    out.append('VAL_ 345 Result 0 "None" 1 "Applied" 2 "RefusedMoving" 3 "RefusedRange" ;')
+    def val(i, sig, table):
+        out.append("VAL_ %d %s %s ;" % (i, sig, " ".join('%d "%s"' % (v, n) for v, n in table)))
+    val(0x100, "State", info["State"])
+    val(0x100, "StopCategory", info["StopCategory"])
+    val(0x100, "LimitingPoint", info["LimitingPoint"])
+    val(0x100, "LimitingRegion", info["LimitingRegion"])
+    val(0x100, "FaultCode", info["FaultCode"])
+    val(0x100, "PayloadStatus", info["PayloadStatus"])
+    if "WaitReason" in info:
+        val(0x100, "WaitReason", info["WaitReason"])
+    for p in range(4):
+        val(0x140 + p, "LimitingRegion", info["LimitingRegion"])
+        val(0x14F, "Region_P%d" % p, info["LimitingRegion"])
+    val(0x151, "Result", info["ConfigResult"])
+    val(0x159, "Result", info["ConfigResult"])
+    val(0x160, "FaultCode", info["FaultCode"])
+    for n in range(1, 8):
+        val(0x700 + n, "NmtState", info["NmtState"])
     out.append("")
     return "\n".join(out)
 
 
 if __name__ == "__main__":
-    text = render()
-    if len(sys.argv) > 1:
-        with open(sys.argv[1], "w") as fh:
+    args = sys.argv[1:]
+    prog = os.path.join(ROOT, "build", "ig-proto-dbcinfo")
+    if "--dbcinfo" in args:
+        k = args.index("--dbcinfo")
+        prog = args[k + 1]
+        del args[k:k + 2]
+    text = render(load_info(prog))
+    if args:
+        with open(args[0], "w") as fh:
             fh.write(text)
     else:
         sys.stdout.write(text)

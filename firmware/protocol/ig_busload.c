@@ -202,36 +202,93 @@ ig_status ig_busload_native(const ig_busload_native_config *c, ig_busload_result
     return IG_OK;
 }
 
+static bool cia402_args_ok(const ig_busload_cia402_config *c)
+{
+    return (c != NULL) && (c->n_joints >= 1u) && (c->n_joints <= 7u) && (c->cycle_hz >= 1u) &&
+           (c->cycle_hz <= 10000u) && (c->n_points <= 4u);
+}
+
+/* The CiA 402 frames of one segment (SYNC, PDOs, drive heartbeats), and,
+ * if monitor_native, the monitor's native frames (and the controller's
+ * native requests if c->native_requests). */
+static ig_status cia402_segment(const ig_busload_cia402_config *c, bool monitor_native, ig_busload_acc *acc)
+{
+    const uint32_t hz = c->cycle_hz;
+    const uint32_t n = (uint32_t)c->n_joints;
+    const ig_busload_frame sync = mk(0u, false);
+    const ig_busload_frame f8 = mk(8u, false);
+    const ig_busload_frame rpdo = mk(4u, false);
+    const ig_busload_frame word = mk(2u, false); /* statusword 0x6041 / controlword 0x6040, UNSIGNED16 */
+    const ig_busload_frame hb1 = mk(1u, false);  /* CiA 301 heartbeat: NMT state byte */
+    ig_status st = ig_busload_acc_add(acc, &c->bus, &sync, hz);
+    if (st == IG_OK) {
+        st = ig_busload_acc_add(acc, &c->bus, &f8, n * hz); /* TPDO2 */
+    }
+    if (st == IG_OK) {
+        st = ig_busload_acc_add(acc, &c->bus, &rpdo, n * hz); /* RPDO2 */
+    }
+    if ((st == IG_OK) && c->statusword_tpdo) {
+        st = ig_busload_acc_add(acc, &c->bus, &word, n * hz);
+    }
+    if ((st == IG_OK) && c->controlword_rpdo) {
+        st = ig_busload_acc_add(acc, &c->bus, &word, n * hz);
+    }
+    if ((st == IG_OK) && (c->drive_heartbeat_ms != 0u)) {
+        const uint32_t per_drive = (1000u + (uint32_t)c->drive_heartbeat_ms - 1u) / (uint32_t)c->drive_heartbeat_ms;
+        st = ig_busload_acc_add(acc, &c->bus, &hb1, n * per_drive);
+    }
+    if (!monitor_native) {
+        return st;
+    }
+    if ((st == IG_OK) && c->native_requests) {
+        st = ig_busload_acc_add(acc, &c->bus, &f8, hz * ((n + 2u) / 3u)); /* VEL_REQUEST groups */
+    }
+    if ((st == IG_OK) && c->with_native_status) {
+        st = ig_busload_acc_add(acc, &c->bus, &f8, hz);
+    }
+    if (st == IG_OK) {
+        st = ig_busload_acc_add(acc, &c->bus, &f8, ((uint32_t)c->n_points + 1u) * per_s(hz, c->diag_every_n_cycles));
+    }
+    if (st == IG_OK) {
+        st = ig_busload_acc_add(acc, &c->bus, &f8, 2u * per_s(hz, c->heartbeat_every_n_cycles));
+    }
+    return st;
+}
+
 ig_status ig_busload_cia402(const ig_busload_cia402_config *c, ig_busload_result *r)
 {
-    if ((c == NULL) || (r == NULL) || (c->n_joints < 1u) || (c->n_joints > 7u) || (c->cycle_hz < 1u) ||
-        (c->cycle_hz > 10000u)) {
+    if (!cia402_args_ok(c) || (r == NULL)) {
         return IG_E_ARG;
     }
     ig_busload_acc acc;
     ig_busload_acc_init(&acc);
-    const uint32_t hz = c->cycle_hz;
-    const uint32_t n = (uint32_t)c->n_joints;
-    const ig_busload_frame sync = mk(0u, false);
-    const ig_busload_frame tpdo = mk(8u, false);
-    const ig_busload_frame rpdo = mk(4u, false);
-    ig_status st = ig_busload_acc_add(&acc, &c->bus, &sync, hz);
-    if (st == IG_OK) {
-        st = ig_busload_acc_add(&acc, &c->bus, &tpdo, n * hz);
-    }
-    if (st == IG_OK) {
-        st = ig_busload_acc_add(&acc, &c->bus, &rpdo, n * hz);
-    }
-    if ((st == IG_OK) && c->with_native_status) {
-        st = ig_busload_acc_add(&acc, &c->bus, &tpdo, hz);
-    }
-    if (st == IG_OK) {
-        st = ig_busload_acc_add(&acc, &c->bus, &tpdo, 2u * per_s(hz, c->heartbeat_every_n_cycles));
-    }
+    const ig_status st = cia402_segment(c, true, &acc);
     if (st != IG_OK) {
         return st;
     }
     finish(&acc, r);
+    return IG_OK;
+}
+
+ig_status ig_busload_cia402_gateway(const ig_busload_cia402_config *c, ig_busload_result *ctl,
+                                    ig_busload_result *drv)
+{
+    if (!cia402_args_ok(c) || (ctl == NULL) || (drv == NULL)) {
+        return IG_E_ARG;
+    }
+    ig_busload_acc a_ctl;
+    ig_busload_acc a_drv;
+    ig_busload_acc_init(&a_ctl);
+    ig_busload_acc_init(&a_drv);
+    ig_status st = cia402_segment(c, true, &a_ctl);
+    if (st == IG_OK) {
+        st = cia402_segment(c, false, &a_drv);
+    }
+    if (st != IG_OK) {
+        return st;
+    }
+    finish(&a_ctl, ctl);
+    finish(&a_drv, drv);
     return IG_OK;
 }
 

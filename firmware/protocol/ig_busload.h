@@ -96,16 +96,43 @@ typedef struct {
     uint16_t heartbeat_every_n_cycles;
 } ig_busload_native_config;
 
-/* CiA 402 profile per cycle: SYNC (0 B) + n TPDOs (8 B) + n RPDOs (4 B),
- * classic frames; plus the monitor's native STATUS (8 B) every cycle if
- * with_native_status, and 2 native heartbeats every heartbeat_every_n_cycles. */
+/* CiA 402 profile on one bus (the monitor between drives and controller on
+ * the same segment), per cycle, classic frames:
+ *   SYNC (0 B) + n TPDO2 (8 B) + n clamped RPDO2 (4 B) from the monitor;
+ *   the controller's native VEL_REQUEST groups, ceil(n/3) x 8 B, if
+ *   native_requests (the single-bus mode takes its command from them);
+ *   n TPDO1 statuswords (2 B) if statusword_tpdo; n RPDO1 controlwords
+ *   (2 B) if controlword_rpdo;
+ *   the monitor's native STATUS (8 B) if with_native_status;
+ * every diag_every_n_cycles cycles (0 = never): n_points DIAG_POINT +
+ *   DIAG_FORCES (8 B each);
+ * every heartbeat_every_n_cycles cycles (0 = never): 2 native heartbeats;
+ * every drive_heartbeat_ms (0 = none): n CiA 301 heartbeats (1 B). */
 typedef struct {
     ig_busload_bus bus;
     uint8_t n_joints;
     uint32_t cycle_hz;
     bool with_native_status;
     uint16_t heartbeat_every_n_cycles;
+    bool native_requests;
+    uint8_t n_points;             /* 0..4 monitored points (diagnostics) */
+    uint16_t diag_every_n_cycles;
+    bool statusword_tpdo;
+    bool controlword_rpdo;
+    uint16_t drive_heartbeat_ms;  /* producer heartbeat time of the drives */
 } ig_busload_cia402_config;
+
+/* CiA 402 gateway (the monitor between two segments, ig_gateway.h). With
+ * c->native_requests false (the command is the controller's RPDO2):
+ *   drive segment: SYNC (forwarded) + n clamped RPDO2 + n RPDO1
+ *     controlwords (forwarded, if controlword_rpdo) + the drives' n TPDO2,
+ *     n TPDO1 (if statusword_tpdo) and heartbeats;
+ *   controller segment: the same CiA 402 traffic (the controller's SYNC,
+ *     RPDO2 and RPDO1, the drives' frames forwarded back) plus the
+ *     monitor's native STATUS, diagnostics and heartbeat.
+ * Each segment is judged on its own; *ctl and *drv written on IG_OK. */
+ig_status ig_busload_cia402_gateway(const ig_busload_cia402_config *c, ig_busload_result *ctl,
+                                    ig_busload_result *drv);
 
 /* Compute the load; IG_E_ARG (NULL, counts out of range), IG_E_CONFIG
  * (bus rates, FD requested without data_bps). r written only on IG_OK. */

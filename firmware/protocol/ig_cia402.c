@@ -68,7 +68,11 @@ ig_status ig_cia402_config_default(ig_cia402_config *cfg, uint8_t n_joints, uint
         jc->counts_per_rad = counts_per_rad;
         jc->vel_units_per_rad_s = vel_units_per_rad_s;
         jc->vel_abs_max_rad_s = 50.0f;
+        jc->status_tpdo_id = 0u;
+        jc->control_rpdo_id = 0u;
     }
+    cfg->heartbeat_consumer_ms = 0u;
+    cfg->heartbeat_producer_ms = 0u;
     return IG_OK;
 }
 
@@ -77,34 +81,82 @@ static bool scale_ok(double s)
     return ig_isfinite_d(s) && (s != 0.0) && (ig_fabs_d(s) < 1.0e12) && (ig_fabs_d(s) > 1.0e-12);
 }
 
+/* Every COB-ID a configuration uses, in one list (0 = unused slot). */
+#define IDS_PER_JOINT 5u
+static uint32_t collect_ids(const ig_cia402_config *cfg, uint16_t *ids)
+{
+    uint32_t k = 0u;
+    ids[k] = cfg->sync_id;
+    k++;
+    for (uint32_t j = 0u; j < (uint32_t)cfg->n_joints; ++j) {
+        const ig_cia402_joint_config *a = &cfg->joint[j];
+        ids[k] = a->tpdo_id;
+        ids[k + 1u] = a->rpdo_id;
+        ids[k + 2u] = a->status_tpdo_id;
+        ids[k + 3u] = a->control_rpdo_id;
+        ids[k + 4u] = (uint16_t)(IG_CIA402_HEARTBEAT_BASE + (uint32_t)a->node_id);
+        k += IDS_PER_JOINT;
+    }
+    return k;
+}
+
+static bool joint_ok(const ig_cia402_joint_config *a)
+{
+    return (a->node_id >= 1u) && (a->node_id <= NODE_ID_MAX) && (a->tpdo_id != 0u) && (a->rpdo_id != 0u) &&
+           (a->tpdo_id <= IG_CAN_SFF_MASK) && (a->rpdo_id <= IG_CAN_SFF_MASK) &&
+           (a->status_tpdo_id <= IG_CAN_SFF_MASK) && (a->control_rpdo_id <= IG_CAN_SFF_MASK) &&
+           scale_ok(a->counts_per_rad) && scale_ok(a->vel_units_per_rad_s) && ig_isfinite_f(a->vel_abs_max_rad_s) &&
+           (a->vel_abs_max_rad_s > 0.0f);
+}
+
 ig_status ig_cia402_config_check(const ig_cia402_config *cfg)
 {
     if (cfg == NULL) {
         return IG_E_ARG;
     }
     if ((cfg->n_joints < 1u) || (cfg->n_joints > IG_CIA402_MAX_JOINTS) || (cfg->sync_id == 0u) ||
-        (cfg->sync_id > IG_CAN_SFF_MASK)) {
+        (cfg->sync_id > IG_CAN_SFF_MASK) ||
+        ((cfg->heartbeat_consumer_ms != 0u) && (cfg->heartbeat_consumer_ms <= cfg->heartbeat_producer_ms))) {
         return IG_E_CONFIG;
     }
     const uint32_t n = (uint32_t)cfg->n_joints;
     for (uint32_t j = 0u; j < n; ++j) {
-        const ig_cia402_joint_config *a = &cfg->joint[j];
-        if ((a->node_id < 1u) || (a->node_id > NODE_ID_MAX) || (a->tpdo_id == 0u) || (a->rpdo_id == 0u) ||
-            (a->tpdo_id > IG_CAN_SFF_MASK) || (a->rpdo_id > IG_CAN_SFF_MASK) || (a->tpdo_id == a->rpdo_id) ||
-            (a->tpdo_id == cfg->sync_id) || (a->rpdo_id == cfg->sync_id) || !scale_ok(a->counts_per_rad) ||
-            !scale_ok(a->vel_units_per_rad_s) || !ig_isfinite_f(a->vel_abs_max_rad_s) ||
-            (a->vel_abs_max_rad_s <= 0.0f)) {
+        if (!joint_ok(&cfg->joint[j])) {
             return IG_E_CONFIG;
         }
         for (uint32_t k = j + 1u; k < n; ++k) {
-            const ig_cia402_joint_config *b = &cfg->joint[k];
-            if ((a->tpdo_id == b->tpdo_id) || (a->tpdo_id == b->rpdo_id) || (a->rpdo_id == b->tpdo_id) ||
-                (a->rpdo_id == b->rpdo_id)) {
+            if (cfg->joint[j].node_id == cfg->joint[k].node_id) {
+                return IG_E_CONFIG;
+            }
+        }
+    }
+    uint16_t ids[1u + (IDS_PER_JOINT * IG_CIA402_MAX_JOINTS)];
+    const uint32_t m = collect_ids(cfg, ids);
+    for (uint32_t a = 0u; a < m; ++a) {
+        for (uint32_t b = a + 1u; (ids[a] != 0u) && (b < m); ++b) {
+            if (ids[a] == ids[b]) {
                 return IG_E_CONFIG;
             }
         }
     }
     return IG_OK;
+}
+
+void ig_cia402_config_supervise(ig_cia402_config *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    const uint32_t n = (cfg->n_joints > IG_CIA402_MAX_JOINTS) ? IG_CIA402_MAX_JOINTS : (uint32_t)cfg->n_joints;
+    for (uint32_t j = 0u; j < n; ++j) {
+        ig_cia402_joint_config *jc = &cfg->joint[j];
+        if ((jc->node_id >= 1u) && (jc->node_id <= NODE_ID_MAX)) {
+            jc->status_tpdo_id = (uint16_t)(IG_CIA402_TPDO1_BASE + (uint32_t)jc->node_id);
+            jc->control_rpdo_id = (uint16_t)(IG_CIA402_RPDO1_BASE + (uint32_t)jc->node_id);
+        }
+    }
+    cfg->heartbeat_producer_ms = IG_CIA402_HEARTBEAT_PRODUCER_MS_DEFAULT;
+    cfg->heartbeat_consumer_ms = IG_CIA402_HEARTBEAT_CONSUMER_MS_DEFAULT;
 }
 
 ig_status ig_cia402_encode_sync(const ig_cia402_config *cfg, uint8_t counter, ig_can_frame *f)
@@ -319,5 +371,81 @@ ig_status ig_cia402_xcheck_update(ig_cia402_xcheck_state *st, const ig_cia402_jo
         }
         return IG_E_RANGE;
     }
+    return IG_OK;
+}
+
+ig_status ig_cia402_decode_heartbeat(const ig_can_frame *f, uint8_t *node, uint8_t *state)
+{
+    if ((f == NULL) || (node == NULL) || (state == NULL)) {
+        return IG_E_ARG;
+    }
+    if (!plain_classic(f) || (f->id <= IG_CIA402_HEARTBEAT_BASE) || (f->id > (IG_CIA402_HEARTBEAT_BASE + NODE_ID_MAX))) {
+        return IG_E_UNSUPPORTED;
+    }
+    if (f->len != 1u) {
+        return IG_E_FORMAT;
+    }
+    *node = (uint8_t)(f->id - IG_CIA402_HEARTBEAT_BASE);
+    *state = (uint8_t)(f->data[0] & 0x7Fu);
+    return IG_OK;
+}
+
+ig_status ig_cia402_encode_heartbeat(uint8_t node, uint8_t state, ig_can_frame *f)
+{
+    if ((f == NULL) || (node < 1u) || (node > NODE_ID_MAX)) {
+        return IG_E_ARG;
+    }
+    frame_clear(f, IG_CIA402_HEARTBEAT_BASE + (uint32_t)node, 1u);
+    f->data[0] = (uint8_t)(state & 0x7Fu);
+    return IG_OK;
+}
+
+ig_status ig_cia402_decode_statusword(const ig_cia402_config *cfg, const ig_can_frame *f, uint8_t *joint,
+                                      uint16_t *statusword)
+{
+    if ((cfg == NULL) || (f == NULL) || (joint == NULL) || (statusword == NULL)) {
+        return IG_E_ARG;
+    }
+    if (!plain_classic(f)) {
+        return IG_E_UNSUPPORTED;
+    }
+    const uint32_t n = (cfg->n_joints > IG_CIA402_MAX_JOINTS) ? IG_CIA402_MAX_JOINTS : (uint32_t)cfg->n_joints;
+    for (uint32_t j = 0u; j < n; ++j) {
+        if ((cfg->joint[j].status_tpdo_id == 0u) || (f->id != (uint32_t)cfg->joint[j].status_tpdo_id)) {
+            continue;
+        }
+        if (f->len < 2u) {
+            return IG_E_FORMAT;
+        }
+        *joint = (uint8_t)j;
+        *statusword = (uint16_t)((uint32_t)f->data[0] | ((uint32_t)f->data[1] << 8u));
+        return IG_OK;
+    }
+    return IG_E_UNSUPPORTED;
+}
+
+ig_status ig_cia402_encode_statusword(const ig_cia402_config *cfg, uint8_t joint, uint16_t statusword,
+                                      ig_can_frame *f)
+{
+    if ((cfg == NULL) || (f == NULL) || (joint >= cfg->n_joints) || (joint >= IG_CIA402_MAX_JOINTS) ||
+        (cfg->joint[joint].status_tpdo_id == 0u)) {
+        return IG_E_ARG;
+    }
+    frame_clear(f, (uint32_t)cfg->joint[joint].status_tpdo_id, 2u);
+    f->data[0] = (uint8_t)(statusword & 0xFFu);
+    f->data[1] = (uint8_t)((statusword >> 8u) & 0xFFu);
+    return IG_OK;
+}
+
+ig_status ig_cia402_encode_controlword(const ig_cia402_config *cfg, uint8_t joint, uint16_t controlword,
+                                       ig_can_frame *f)
+{
+    if ((cfg == NULL) || (f == NULL) || (joint >= cfg->n_joints) || (joint >= IG_CIA402_MAX_JOINTS) ||
+        (cfg->joint[joint].control_rpdo_id == 0u)) {
+        return IG_E_ARG;
+    }
+    frame_clear(f, (uint32_t)cfg->joint[joint].control_rpdo_id, 2u);
+    f->data[0] = (uint8_t)(controlword & 0xFFu);
+    f->data[1] = (uint8_t)((controlword >> 8u) & 0xFFu);
     return IG_OK;
 }

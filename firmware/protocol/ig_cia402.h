@@ -38,6 +38,27 @@
 #define IG_CIA402_TPDO_LEN 8u
 #define IG_CIA402_RPDO_LEN 4u
 #define IG_CIA402_SYNC_COUNTER_MAX 240u /* CiA 301 synchronous counter overflow value range 2..240 */
+/* Predefined connection set (CANopenNode 301/CO_driver.h): TPDO1 0x180 +
+ * node (mapped to the statusword 0x6041 {, 0x6061}), RPDO1 0x200 + node
+ * (controlword 0x6040 {, 0x6060}; ros2_canopen robot_control bus.yml),
+ * heartbeat 0x700 + node, NMT 0x000. */
+#define IG_CIA402_TPDO1_BASE 0x180u
+#define IG_CIA402_RPDO1_BASE 0x200u
+#define IG_CIA402_HEARTBEAT_BASE 0x700u
+#define IG_CIA402_NMT_ID 0x000u
+#define IG_CIA402_OBJ_STATUSWORD 0x6041u
+#define IG_CIA402_OBJ_CONTROLWORD 0x6040u
+/* Statusword bit 3 "fault": set in FAULT (mask 0x4F = 0x08) and FAULT
+ * REACTION ACTIVE (0x4F = 0x0F) of the CiA 402 power state machine
+ * (python-canopen canopen/profiles/p402.py POWER_STATES). */
+#define IG_CIA402_STATUSWORD_FAULT 0x0008u
+/* NMT states in the heartbeat's one data byte (CiA 301; python-canopen
+ * canopen/nmt.py NMT_STATES): 0x00 boot-up, 0x04 stopped, 0x05
+ * operational, 0x7F pre-operational. */
+#define IG_CIA402_NMT_BOOTUP 0x00u
+#define IG_CIA402_NMT_STOPPED 0x04u
+#define IG_CIA402_NMT_OPERATIONAL 0x05u
+#define IG_CIA402_NMT_PREOPERATIONAL 0x7Fu
 
 typedef struct {
     uint8_t node_id;              /* 1..127 */
@@ -46,12 +67,19 @@ typedef struct {
     double counts_per_rad;        /* position scaling, non-zero, finite (sign = direction) */
     double vel_units_per_rad_s;   /* velocity scaling, non-zero, finite */
     float vel_abs_max_rad_s;      /* plausibility: |dq| above this -> IG_E_RANGE (> 0) */
+    uint16_t status_tpdo_id;      /* TPDO carrying the statusword 0x6041 in bytes 0..1 (default TPDO1); 0 = none */
+    uint16_t control_rpdo_id;     /* RPDO carrying the controlword 0x6040 (default RPDO1; the gateway forwards it); 0 = none */
 } ig_cia402_joint_config;
 
 typedef struct {
     uint8_t n_joints;  /* 1..7 */
     uint16_t sync_id;  /* 11-bit */
     ig_cia402_joint_config joint[IG_CIA402_MAX_JOINTS];
+    /* Drive supervision (ig_drive_supervision.h): CiA 301 consumer
+     * heartbeat time per drive, 0 = heartbeats not supervised; the drives'
+     * producer heartbeat time (informative: the bus load counts it). */
+    uint16_t heartbeat_consumer_ms;
+    uint16_t heartbeat_producer_ms;
 } ig_cia402_config;
 
 /* One decoded TPDO. */
@@ -66,14 +94,28 @@ typedef struct {
 
 /* Defaults: n joints with node ids first_node .. first_node+n-1, TPDO2/RPDO2
  * of the predefined connection set, SYNC 0x080, counts_per_rad and
- * vel_units_per_rad_s as given for every joint, vel_abs_max 50 rad/s.
+ * vel_units_per_rad_s as given for every joint, vel_abs_max 50 rad/s,
+ * no status or control PDO, heartbeats not supervised (consumer and
+ * producer time 0): the single-bus profile as before drive supervision.
  * IG_E_ARG for NULL, n outside 1..7, nodes beyond 127. */
 ig_status ig_cia402_config_default(ig_cia402_config *cfg, uint8_t n_joints, uint8_t first_node,
                                    double counts_per_rad, double vel_units_per_rad_s);
 
-/* Checks a configuration: counts, node ids 1..127, every COB-ID 11-bit,
- * not 0x000 (NMT), all TPDO/RPDO/SYNC ids distinct, scalings finite and
- * non-zero, vel_abs_max > 0 and finite. IG_E_ARG (NULL) or IG_E_CONFIG. */
+/* Drive supervision defaults (the gateway's): statusword on TPDO1
+ * (0x180 + node) and controlword on RPDO1 (0x200 + node) of the
+ * predefined connection set; the drives produce a heartbeat every 10 ms
+ * and the monitor's consumer time is 25 ms: one lost heartbeat (a 20 ms
+ * gap) is tolerated, two (30 ms) are a loss. */
+#define IG_CIA402_HEARTBEAT_PRODUCER_MS_DEFAULT 10u
+#define IG_CIA402_HEARTBEAT_CONSUMER_MS_DEFAULT 25u
+void ig_cia402_config_supervise(ig_cia402_config *cfg);
+
+/* Checks a configuration: counts, node ids 1..127 and distinct, every
+ * COB-ID 11-bit, not 0x000 (NMT), all TPDO/RPDO/SYNC ids (status and
+ * control PDOs included, where set) and the heartbeat ids 0x700 + node
+ * distinct, scalings finite and non-zero, vel_abs_max > 0 and finite,
+ * heartbeat_consumer_ms 0 or above heartbeat_producer_ms (CiA 301: the
+ * consumer time must exceed the producer's). IG_E_ARG (NULL) or IG_E_CONFIG. */
 ig_status ig_cia402_config_check(const ig_cia402_config *cfg);
 
 /* SYNC frame: counter 0 gives the length-0 SYNC; 1..240 gives length 1 with
@@ -111,6 +153,32 @@ ig_status ig_cia402_encode_tpdo(const ig_cia402_config *cfg, uint8_t joint, int3
  * INTEGER32, IG_E_NONFINITE). */
 ig_status ig_cia402_to_counts(const ig_cia402_joint_config *j, double q_rad, double dq_rad_s, int32_t *position_counts,
                               int32_t *velocity_units);
+
+/* CiA 301 heartbeat (COB-ID 0x700 + node, length 1, the NMT state in
+ * byte 0, bit 7 reserved): IG_OK with *node (1..127) and *state written,
+ * IG_E_UNSUPPORTED (not a heartbeat id, or EFF/RTR/ERR/FD), IG_E_FORMAT
+ * (length != 1), IG_E_ARG (NULL). */
+ig_status ig_cia402_decode_heartbeat(const ig_can_frame *f, uint8_t *node, uint8_t *state);
+/* Heartbeat frame (for the simulated drives and tests). IG_E_ARG for NULL
+ * or node outside 1..127. */
+ig_status ig_cia402_encode_heartbeat(uint8_t node, uint8_t state, ig_can_frame *f);
+
+/* Statusword PDO of a configured joint (status_tpdo_id, length 2..8, the
+ * statusword in bytes 0..1 little-endian): IG_OK with *joint and
+ * *statusword, IG_E_UNSUPPORTED (not such an id), IG_E_FORMAT (length
+ * below 2), IG_E_ARG (NULL). */
+ig_status ig_cia402_decode_statusword(const ig_cia402_config *cfg, const ig_can_frame *f, uint8_t *joint,
+                                      uint16_t *statusword);
+/* Statusword PDO, length 2 (simulated drives and tests). IG_E_ARG for NULL,
+ * a bad joint or a joint without status_tpdo_id. */
+ig_status ig_cia402_encode_statusword(const ig_cia402_config *cfg, uint8_t joint, uint16_t statusword,
+                                      ig_can_frame *f);
+
+/* Controlword PDO of a joint (control_rpdo_id), length 2 (the gateway
+ * forwards the controller's unchanged; this is for simulated masters and
+ * tests). IG_E_ARG for NULL, a bad joint or no control_rpdo_id. */
+ig_status ig_cia402_encode_controlword(const ig_cia402_config *cfg, uint8_t joint, uint16_t controlword,
+                                       ig_can_frame *f);
 
 /* ---- velocity-against-position cross-check (per joint; the consumer owns
  * the state and decides what a failure means) ----------------------------

@@ -183,7 +183,7 @@ static void test_native_profile(void)
 static void test_cia402_profile(void)
 {
     const ig_busload_bus b1m = {1000000u, 0u};
-    ig_busload_cia402_config c = {b1m, 6, 1000, true, 0};
+    ig_busload_cia402_config c = {b1m, 6, 1000, true, 0, false, 0, 0, false, false, 0};
     ig_busload_result r;
     CHECK_ST(ig_busload_cia402(&c, &r), IG_OK);
     const ig_busload_frame s = fr(0, false, false, false), t = fr(8, false, false, false), p = fr(4, false, false, false);
@@ -191,6 +191,30 @@ static void test_cia402_profile(void)
                                   6.0 * ig_busload_frame_bits(&p, true)) * 1000.0;
     IG_CHECK_NEAR(r.load_ppm, busy / 1000.0, 1.0);
     IG_CHECK_EQ_U(r.frames_per_s, 1000u * (1u + 6u + 6u + 1u));
+    /* the controller's native requests, diagnostics, status/control words
+     * and the drives' heartbeats each add their frames */
+    c.native_requests = true;
+    c.n_points = 3;
+    c.diag_every_n_cycles = 10;
+    c.statusword_tpdo = true;
+    c.controlword_rpdo = true;
+    c.drive_heartbeat_ms = 10;
+    CHECK_ST(ig_busload_cia402(&c, &r), IG_OK);
+    const ig_busload_frame w = fr(2, false, false, false), h = fr(1, false, false, false);
+    const double busy2 = busy + 1000.0 * (2.0 * ig_busload_frame_bits(&t, true) +
+                                          12.0 * ig_busload_frame_bits(&w, true)) * 1000.0 +
+                         (4.0 * 100.0 * ig_busload_frame_bits(&t, true) + 600.0 * ig_busload_frame_bits(&h, true)) * 1000.0;
+    IG_CHECK_NEAR(r.load_ppm, busy2 / 1000.0, 1.0);
+    /* gateway: the drive segment has no native frames */
+    ig_busload_result ctl, drv;
+    c.native_requests = false;
+    CHECK_ST(ig_busload_cia402_gateway(&c, &ctl, &drv), IG_OK);
+    const double drv_busy = 1000.0 * (ig_busload_frame_bits(&s, true) + 6.0 * ig_busload_frame_bits(&t, true) +
+                                      6.0 * ig_busload_frame_bits(&p, true) + 12.0 * ig_busload_frame_bits(&w, true)) +
+                            600.0 * ig_busload_frame_bits(&h, true);
+    IG_CHECK_NEAR(drv.load_ppm, drv_busy, 1.0);
+    IG_CHECK_NEAR(ctl.load_ppm, drv_busy + (1000.0 + 400.0) * ig_busload_frame_bits(&t, true), 1.0);
+    CHECK_ST(ig_busload_cia402_gateway(&c, NULL, &drv), IG_E_ARG);
     c.n_joints = 0;
     CHECK_ST(ig_busload_cia402(&c, &r), IG_E_ARG);
 }

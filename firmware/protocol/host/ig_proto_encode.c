@@ -410,6 +410,7 @@ static void gen_cia402(unsigned n)
 {
     ig_cia402_config cfg;
     check(ig_cia402_config_default(&cfg, 7, 1, 166886.05, 166886.05), "cia402 config");
+    ig_cia402_config_supervise(&cfg); /* status and control PDOs of the gateway */
     for (unsigned i = 0; i < n; ++i) {
         for (uint8_t j = 0; j < 7; ++j) {
             const int32_t p = i == 0 ? INT32_MIN : i == 1 ? INT32_MAX : (int32_t)(uint32_t)rnd();
@@ -430,7 +431,35 @@ static void gen_cia402(unsigned n)
             fprintf(g_exp, "%u CiA402_RPDO2_Node%u", g_index++, j + 1u);
             ev("TargetVelocity_60FF", raw);
             exp_end();
+            const uint16_t sw = (uint16_t)rnd(), cw = (uint16_t)rnd();
+            check(ig_cia402_encode_statusword(&cfg, j, sw, &f), "statusword");
+            uint8_t jj = 0;
+            uint16_t sw_back = 0;
+            check(ig_cia402_decode_statusword(&cfg, &f, &jj, &sw_back), "statusword decode");
+            log_frame(&f);
+            fprintf(g_exp, "%u CiA402_TPDO1_Node%u", g_index++, j + 1u);
+            ev("Statusword_6041", sw_back);
+            exp_end();
+            check(ig_cia402_encode_controlword(&cfg, j, cw, &f), "controlword");
+            log_frame(&f);
+            fprintf(g_exp, "%u CiA402_RPDO1_Node%u", g_index++, j + 1u);
+            ev("Controlword_6040", cw);
+            exp_end();
+            const uint8_t states[] = {IG_CIA402_NMT_BOOTUP, IG_CIA402_NMT_STOPPED, IG_CIA402_NMT_OPERATIONAL,
+                                      IG_CIA402_NMT_PREOPERATIONAL};
+            check(ig_cia402_encode_heartbeat(cfg.joint[j].node_id, states[(i + j) % 4u], &f), "heartbeat");
+            uint8_t node = 0, st = 0;
+            check(ig_cia402_decode_heartbeat(&f, &node, &st), "heartbeat decode");
+            log_frame(&f);
+            fprintf(g_exp, "%u CiA301_Heartbeat_Node%u", g_index++, node);
+            ev("NmtState", st);
+            exp_end();
         }
+        ig_can_frame sy;
+        check(ig_cia402_encode_sync(&cfg, 0, &sy), "sync");
+        log_frame(&sy);
+        fprintf(g_exp, "%u CiA301_SYNC", g_index++);
+        exp_end();
     }
 }
 

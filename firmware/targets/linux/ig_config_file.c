@@ -152,6 +152,8 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
         {"safe_stop_timeout_cycles", T_U32, APP(safe_stop_timeout_cycles), 1, 1000000},
         {"watchdog_timeout_ms", T_U32, APP(watchdog_timeout_ms), 0, 60000},
         {"cia402.sync_id", T_U16, APP(cia402.sync_id), 1, 0x7FF},
+        {"cia402.heartbeat_consumer_ms", T_U16, APP(cia402.heartbeat_consumer_ms), 0, 65535},
+        {"cia402.heartbeat_producer_ms", T_U16, APP(cia402.heartbeat_producer_ms), 0, 65535},
         {"cia402.xcheck.tol_abs_rad_s", T_FLOAT, APP(cia402_xcheck.tol_abs_rad_s), 0, 100},
         {"cia402.xcheck.tol_rel", T_FLOAT, APP(cia402_xcheck.tol_rel), 0, 10},
         {"cia402.xcheck.dt_min_us", T_U32, APP(cia402_xcheck.dt_min_us), 1, 10000000},
@@ -205,6 +207,10 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
             *d = kd(T_U16, &jc->tpdo_id, 1, 0x7FF);
         } else if (strcmp(word, "rpdo_id") == 0) {
             *d = kd(T_U16, &jc->rpdo_id, 1, 0x7FF);
+        } else if (strcmp(word, "status_tpdo_id") == 0) {
+            *d = kd(T_U16, &jc->status_tpdo_id, 0, 0x7FF);
+        } else if (strcmp(word, "control_rpdo_id") == 0) {
+            *d = kd(T_U16, &jc->control_rpdo_id, 0, 0x7FF);
         } else if (strcmp(word, "counts_per_rad") == 0) {
             *d = kd(T_DOUBLE, &jc->counts_per_rad, -1e12, 1e12);
         } else if (strcmp(word, "vel_units_per_rad_s") == 0) {
