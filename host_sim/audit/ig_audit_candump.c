@@ -66,6 +66,68 @@ static ig_status parse_data(const char *s, size_t *i, size_t end, size_t max, ui
     return IG_OK;
 }
 
+static bool is_blank(char c)
+{
+    return (c == ' ') || (c == '\t');
+}
+
+static bool is_hex(char c)
+{
+    return ((c >= '0') && (c <= '9')) || ((c >= 'a') && (c <= 'f')) || ((c >= 'A') && (c <= 'F'));
+}
+
+/* candump's default (and -t) screen output: [blanks] [(TIME) blanks] IFACE
+ * blanks ID blanks [LEN] ..., e.g. "  vcan0  110   [8]  5A 03 ...". A
+ * comment or another text does not have the bracketed length there. */
+static bool looks_like_plain_candump(const char *line, size_t end)
+{
+    size_t i = 0u;
+    while ((i < end) && is_blank(line[i])) {
+        i++;
+    }
+    if ((i < end) && (line[i] == '(')) {
+        while ((i < end) && (line[i] != ')')) {
+            i++;
+        }
+        i++;
+        while ((i < end) && is_blank(line[i])) {
+            i++;
+        }
+    }
+    size_t n = 0u;
+    while ((i < end) && !is_blank(line[i])) { /* IFACE */
+        i++;
+        n++;
+    }
+    if ((n == 0u) || (n >= IG_AUDIT_CANDUMP_IFACE_MAX)) {
+        return false;
+    }
+    while ((i < end) && is_blank(line[i])) {
+        i++;
+    }
+    n = 0u;
+    while ((i < end) && is_hex(line[i])) { /* ID */
+        i++;
+        n++;
+    }
+    if ((n != 3u) && (n != 8u)) {
+        return false;
+    }
+    while ((i < end) && is_blank(line[i])) {
+        i++;
+    }
+    if ((i >= end) || (line[i] != '[')) {
+        return false;
+    }
+    i++;
+    n = 0u;
+    while ((i < end) && (line[i] >= '0') && (line[i] <= '9')) {
+        i++;
+        n++;
+    }
+    return (n >= 1u) && (n <= 2u) && (i < end) && (line[i] == ']');
+}
+
 ig_status ig_audit_candump_parse_line(const char *line, size_t len, ig_audit_candump_record *rec, char *err,
                                       size_t err_len)
 {
@@ -82,6 +144,12 @@ ig_status ig_audit_candump_parse_line(const char *line, size_t len, ig_audit_can
         end--;
     }
     if ((end == 0u) || (line[0] != '(')) {
+        if (looks_like_plain_candump(line, end)) {
+            return fail(err, err_len,
+                        "plain candump output ('IFACE ID [LEN] DATA', as `candump IFACE` prints it) has no "
+                        "absolute timestamps and is not read: record with `candump -L IFACE` (or -l), the format "
+                        "impactguard --log writes");
+        }
         return IG_E_EMPTY;
     }
     for (size_t k = 0u; k < end; k++) {

@@ -18,7 +18,10 @@
  *  - an optional direction token "R" or "T" after the frame (newer
  *    candump), ignored; trailing blanks and a CR are allowed.
  * Lines that do not start with '(' are skipped, as canplayer skips them
- * (comments, blank lines). Anything else that does not match is an error
+ * (comments, blank lines), except candump's plain screen output
+ * ("  vcan0  110   [8]  5A 03 ...", also with -t timestamps): that is an
+ * error saying to record with `candump -L`, so such a file is not taken
+ * for one without frames. Anything else that does not match is an error
  * naming the line and what was wrong: the audit never guesses. */
 #ifndef IG_AUDIT_CANDUMP_H
 #define IG_AUDIT_CANDUMP_H

@@ -30,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "host_sim/audit/ig_audit_report.h"
 #include "host_sim/audit/ig_audit_speed.h"
 #include "models/rbd/ig_robot.h"
 
@@ -63,6 +64,7 @@ typedef struct {
     double masses_kg[IG_AUDIT_DESIGN_MAX_QUESTIONS];
     bool payload_question;       /* answer the payload limit (costs a few s) */
     bool quiet;                  /* no progress on stderr */
+    ig_audit_weakened weakened;  /* settings of --config weaker than the defaults (flagged in the report) */
 } ig_audit_design_opts;
 
 /* Defaults: models BOTH, 100000 samples, seed 1, 2 threads, ratio

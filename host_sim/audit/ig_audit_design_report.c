@@ -345,6 +345,7 @@ static void write_md(FILE *f, const void *ctx)
     }
     fprintf(f, "| wall time | sweep %.2f s, curve %.2f s, total %.2f s (%d threads) |\n\n", res->sweep_s, res->curve_s,
             res->total_s, o->threads);
+    ig_audit_report_weakened(f, &o->weakened);
     fprintf(f, "## Method\n\n");
     fprintf(f, "Each sample draws joint positions uniformly within the limits and one joint-velocity direction "
                "(Gaussian per joint scaled by its speed limit, the fastest joint at its limit); sample i depends only "

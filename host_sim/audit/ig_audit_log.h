@@ -44,6 +44,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "host_sim/audit/ig_audit_report.h"
+
 #include "firmware/app/ig_app.h"
 #include "host_sim/audit/ig_audit_speed.h"
 #include "models/rbd/ig_robot.h"
@@ -78,6 +80,7 @@ typedef struct {
     int threads;
     bool quiet;
     size_t max_findings;      /* findings kept in detail (all are counted) */
+    ig_audit_weakened weakened; /* settings of --config weaker than the defaults (flagged in the report) */
 } ig_audit_log_opts;
 
 /* Per cycle, what the audit recomputed (kept for the CSV and the plot). */

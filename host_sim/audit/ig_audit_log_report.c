@@ -76,7 +76,9 @@ static void write_md(FILE *f, const void *ctx)
                "timeout %u cycles |\n",
             (unsigned)mc->stale_cycles, (unsigned)mc->input_fault_cycles, (unsigned)mc->overspeed_cycles,
             (double)mc->overspeed_tol_m_s, (unsigned)mc->stop_ramp_cycles, (unsigned)mc->stop_timeout_cycles);
-    fprintf(f, "\n## Method\n\nEvery frame is decoded with the protocol's codecs (E2E checked per id). A cycle "
+    fprintf(f, "\n");
+    ig_audit_report_weakened(f, &res->opts.weakened);
+    fprintf(f, "## Method\n\nEvery frame is decoded with the protocol's codecs (E2E checked per id). A cycle "
                "ends at each STATUS frame (cycle numbers count them from 0). Per cycle and monitored point, in double "
                "precision: the clamped command's point speed J_v(q) dq, the reflected mass along it, the allowed "
                "impact speed for that mass (full collision model: fine curve at the grid mass at or above, the exact "

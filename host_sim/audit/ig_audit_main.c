@@ -21,7 +21,7 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: ig-audit design --robot R [--payload KG] [--tool none|default|NAME] [--model paper|iso|both]\n"
-               "                       [--samples N] [--seed S] [--out DIR] [--quiet]\n"
+               "                       [--config FILE] [--samples N] [--seed S] [--out DIR] [--quiet]\n"
                "       ig-audit log FILE.log --robot R [--config FILE] [--profile native|cia402] [--rate HZ]\n"
                "                       [--out DIR] [--quiet]\n"
                "  design: the configuration's allowed speeds over the workspace (docs/audit.md)\n"
@@ -29,6 +29,7 @@ static void usage(FILE *f)
                "    --payload KG     payload at the flange, decimal kg\n"
                "    --tool T         none, default or a tool NAME\n"
                "    --model M        paper, iso or both (default)\n"
+               "    --config FILE    the monitor's configuration file: its limits (weakened settings are flagged)\n"
                "    --samples N      workspace samples, decimal\n"
                "    --seed S         random seed, decimal\n"
                "    --out DIR        report directory (default audit-design)\n"
@@ -61,10 +62,59 @@ static bool parse_double(const char *s, double lo, double hi, double *out)
     return ig_args_decimal(s, lo, hi, out);
 }
 
+/* The configuration's weakened settings, for the reports and stdout. */
+static void copy_weakened(const ig_target_settings *ts, const char *config, ig_audit_weakened *w)
+{
+    memset(w, 0, sizeof *w);
+    if (config == NULL) {
+        return;
+    }
+    (void)snprintf(w->config_file, sizeof w->config_file, "%s", config);
+    for (size_t i = 0u; (i < ts->n_weakened) && (i < sizeof w->key / sizeof w->key[0]); i++) {
+        const ig_config_weakened *x = &ts->weakened[i];
+        (void)snprintf(w->key[i], sizeof w->key[i], "%s", x->key);
+        (void)snprintf(w->value[i], sizeof w->value[i], "%s", x->value);
+        (void)snprintf(w->reference[i], sizeof w->reference[i], "%s", x->reference);
+        (void)snprintf(w->reason[i], sizeof w->reason[i], "%s", x->reason);
+        w->line[i] = x->line;
+        w->override_line[i] = x->override_line;
+        w->n = i + 1u;
+    }
+}
+
+/* design --config: the monitor's limits of the file (as ig-audit log and
+ * impactguard read it) replace the defaults. */
+static int design_config(const char *config, ig_audit_design_opts *o)
+{
+    static ig_target_settings ts;
+    ig_target_settings_defaults(&ts);
+    if (ig_app_config_default(&ts.app, o->robot, IG_APP_PROFILE_NATIVE, 1000u) != IG_OK) {
+        return bad("design: no default configuration for this robot");
+    }
+    char err[512];
+    if (ig_config_load_file(config, &ts, err, sizeof err) != IG_OK) {
+        fprintf(stderr, "ig-audit design: %s\n", err);
+        return 2;
+    }
+    const ig_monitor_config *mc = &ts.app.monitor;
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        o->limits.region_guarded[r] = mc->region_guarded[r];
+        o->limits.force_limit_N[r] = (double)mc->force_limit_N[r];
+    }
+    for (int c = 0; c < (int)IG_CONTACT_COUNT; c++) {
+        o->limits.contact_guarded[c] = mc->contact_guarded[c];
+    }
+    o->limits.deflection_limit_mm = (double)mc->chest_deflection_limit_mm;
+    o->limits.uncertainty_factor = (double)mc->model_uncertainty_factor;
+    copy_weakened(&ts, config, &o->weakened);
+    return 0;
+}
+
 static int cmd_design(int argc, char **argv)
 {
     const char *robot = NULL;
     const char *out = "audit-design";
+    const char *config = NULL;
     ig_audit_design_opts o;
     ig_audit_design_opts_default(&o, NULL);
     o.threads = 2;
@@ -117,6 +167,8 @@ static int cmd_design(int argc, char **argv)
             }
         } else if (strcmp(a, "--out") == 0) {
             out = v;
+        } else if (strcmp(a, "--config") == 0) {
+            config = v;
         } else {
             fprintf(stderr, "ig-audit design: unknown option '%s' (see ig-audit --help)\n", a);
             return 2;
@@ -129,6 +181,12 @@ static int cmd_design(int argc, char **argv)
     if (o.robot == NULL) {
         fprintf(stderr, "ig-audit design: --robot: unknown robot '%s'\n", robot);
         return 2;
+    }
+    if (config != NULL) {
+        const int crc = design_config(config, &o);
+        if (crc != 0) {
+            return crc;
+        }
     }
     static ig_audit_design_result res;
     char err[512];
@@ -147,6 +205,7 @@ static int cmd_design(int argc, char **argv)
            "ISO %.4f m/s; report in %s/report.md\n",
            o.robot->name, (unsigned long long)o.samples, res.total_s, res.sweep_s, res.v_everywhere[0],
            res.v_everywhere[1], out);
+    ig_audit_print_weakened(stdout, "ig-audit design", &o.weakened);
     ig_audit_design_free(&res);
     return 0;
 }
@@ -234,6 +293,7 @@ static int cmd_log(int argc, char **argv)
         return 2;
     }
     o.app = ts.app;
+    copy_weakened(&ts, config, &o.weakened);
     FILE *fp = fopen(file, "r");
     if (fp == NULL) {
         fprintf(stderr, "ig-audit log: %s: cannot open (%s)\n", file, strerror(errno));
@@ -265,6 +325,7 @@ static int cmd_log(int argc, char **argv)
            "%s/report.md\n",
            file, (unsigned long long)res.n_cycles, (unsigned long long)n, (unsigned long long)res.n_findings[0],
            (unsigned long long)res.n_findings[1], (unsigned long long)res.n_findings[2], out);
+    ig_audit_print_weakened(stdout, "ig-audit log", &o.weakened);
     for (size_t i = 0u; (i < res.n_kept) && (i < 20u); i++) {
         const ig_audit_finding *x = &res.findings[i];
         printf("  cycle %llu (line %llu): %s: %s\n", (unsigned long long)x->cycle, (unsigned long long)x->line,

@@ -120,3 +120,38 @@ void ig_audit_now_utc(char *buf, size_t len)
     }
     (void)strftime(buf, len, "%Y-%m-%dT%H:%M:%SZ", &tmv);
 }
+
+void ig_audit_report_weakened(FILE *f, const ig_audit_weakened *w)
+{
+    fprintf(f, "## Settings weaker than the defaults\n\n");
+    if ((w == NULL) || (w->config_file[0] == '\0')) {
+        fprintf(f, "None: the defaults were used (no configuration file given).\n\n");
+        return;
+    }
+    if (w->n == 0u) {
+        fprintf(f, "None in `%s`: every setting is at or stricter than its default and the published "
+                   "tolerances.\n\n",
+                w->config_file);
+        return;
+    }
+    fprintf(f, "**%zu setting(s) in `%s` weaken the defaults**, each accepted only with its override "
+               "(docs/configuration.md, Overrides); the results are for these settings.\n\n"
+               "| key | value | weaker than | override reason | lines |\n|---|---|---|---|---|\n",
+            w->n, w->config_file);
+    for (size_t i = 0u; i < w->n; i++) {
+        fprintf(f, "| `%s` | %s | %s | %s | %u, override %u |\n", w->key[i], w->value[i], w->reference[i],
+                w->reason[i], w->line[i], w->override_line[i]);
+    }
+    fprintf(f, "\n");
+}
+
+void ig_audit_print_weakened(FILE *f, const char *prog, const ig_audit_weakened *w)
+{
+    if (w == NULL) {
+        return;
+    }
+    for (size_t i = 0u; i < w->n; i++) {
+        fprintf(f, "%s: WEAKENED %s = %s (%s), override at %s:%u: %s\n", prog, w->key[i], w->value[i],
+                w->reference[i], w->config_file, w->override_line[i], w->reason[i]);
+    }
+}

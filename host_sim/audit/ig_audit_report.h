@@ -39,6 +39,27 @@ void ig_audit_json_str(FILE *f, const char *s);
 void ig_audit_json_key_num(FILE *f, const char *key, double x);
 void ig_audit_json_key_str(FILE *f, const char *key, const char *s);
 
+/* The configuration's settings weaker than the defaults, each accepted
+ * with an override (firmware/targets/linux/ig_config_file.h); what both
+ * audits flag. config_file NULL/"" = the defaults were used. */
+typedef struct {
+    char config_file[256];
+    size_t n;
+    char key[16][48];
+    char value[16][64];
+    char reference[16][96];
+    char reason[16][160];
+    unsigned line[16];
+    unsigned override_line[16];
+} ig_audit_weakened;
+
+/* Writes the "## Settings weaker than the defaults" section (a "none"
+ * line when there are none). */
+void ig_audit_report_weakened(FILE *f, const ig_audit_weakened *w);
+
+/* One line per weakened setting on stdout-like f, prefixed with prog. */
+void ig_audit_print_weakened(FILE *f, const char *prog, const ig_audit_weakened *w);
+
 /* Writes one report file's content; ctx is the audit's result. */
 typedef void (*ig_audit_write_fn)(FILE *f, const void *ctx);
 

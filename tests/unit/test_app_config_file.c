@@ -55,8 +55,15 @@ static void test_values_applied(void)
                        "cia402.sync_id = 0x80\n"
                        "stop_output = file:/tmp/ig_stop_value\n"
                        "watchdog_device = /dev/watchdog\n"
-                       "sched_fifo_priority = 80\n";
+                       "sched_fifo_priority = 80\n"
+                       "override.contact.clamped = no clamping: open cell, risk assessment RA-3\n";
     EXPECT_ST(parse(text), IG_OK);
+    /* the weakened setting is listed with its override (ig-audit reports it) */
+    IG_CHECK_EQ_INT(s.n_weakened, 1);
+    IG_CHECK_STR(s.weakened[0].key, "contact.clamped");
+    IG_CHECK_STR(s.weakened[0].reason, "no clamping: open cell, risk assessment RA-3");
+    IG_CHECK_EQ_U(s.weakened[0].line, 7u);
+    IG_CHECK_EQ_U(s.weakened[0].override_line, 19u);
     IG_CHECK_EQ_DBL(s.app.monitor.latency_s, 0.012f);
     IG_CHECK_EQ_DBL(s.app.monitor.cart_accel_max_m_s2, 9.5f);
     IG_CHECK_EQ_INT(s.app.monitor.basis, IG_MONITOR_BASIS_ISO);

@@ -162,6 +162,41 @@ static void test_reader_names_file_and_line(void)
     (void)fclose(fp);
 }
 
+/* candump without -L (issue 14 item 6): its screen output is not taken for
+ * a file without frames; the error names the line and says candump -L. */
+static void test_plain_candump_output_says_record_with_L(void)
+{
+    static const char *const plain[] = {
+        "  vcan0  110   [8]  5A 03 00 00 00 00 C4 09\n",
+        "  can0  10F  [64]  11 22 33 44 55 66 77 88 11 22 33 44 55 66 77 88\n",
+        " (1765620000.123456)  vcan0  100   [8]  01 02 03 04 05 06 07 08\n",
+        " (000.000123)  vcan0  120   [0] \n",
+        "  vcan0  20000040   [8]  00 00 00 00 00 00 00 00   ERRORFRAME\n",
+    };
+    ig_audit_candump_record r;
+    char err[400];
+    for (size_t i = 0; i < sizeof plain / sizeof plain[0]; i++) {
+        const ig_status st = parse(plain[i], &r, err, sizeof err);
+        IG_CHECK_MSG(st == IG_E_FORMAT, plain[i]);
+        IG_CHECK_MSG(strstr(err, "candump -L") != NULL, plain[i]);
+    }
+    /* comments and other text are still skipped */
+    IG_CHECK_EQ_INT(parse("# vcan0 110 [8] a comment\n", &r, err, sizeof err), IG_E_EMPTY);
+    IG_CHECK_EQ_INT(parse("interface vcan0 up\n", &r, err, sizeof err), IG_E_EMPTY);
+    /* through the reader: FILE:LINE */
+    const char *text = "  vcan0  110   [8]  5A 03 00 00 00 00 C4 09\n";
+    FILE *fp = fmemopen((void *)(uintptr_t)text, strlen(text), "r");
+    if (!IG_CHECK(fp != NULL)) {
+        return;
+    }
+    ig_audit_candump_reader rd;
+    ig_audit_candump_reader_init(&rd, fp, "plain.log");
+    const ig_status st = ig_audit_candump_next(&rd, &r, err, sizeof err);
+    IG_CHECK_EQ_INT(st, IG_E_FORMAT);
+    IG_CHECK(strncmp(err, "plain.log:1: plain candump output", 33u) == 0);
+    (void)fclose(fp);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -169,5 +204,6 @@ int main(int argc, char **argv)
     IG_RUN(test_other_notations);
     IG_RUN(test_malformed_lines_are_refused);
     IG_RUN(test_reader_names_file_and_line);
+    IG_RUN(test_plain_candump_output_says_record_with_L);
     return ig_test_finish();
 }

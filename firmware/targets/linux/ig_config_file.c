@@ -2,6 +2,7 @@
  * Everything is parsed into a copy and copied back only when the whole
  * file was accepted, so an error never half-applies a file. */
 #include "firmware/targets/linux/ig_config_file.h"
+#include "firmware/targets/linux/ig_config_checks.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,7 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "firmware/protocol/ig_native.h"
+#include "host_sim/common/ig_cli_args.h"
 #include "models/core/ig_body.h"
+#include "models/core/ig_model_uncertainty.h"
 
 typedef enum { T_FLOAT, T_DOUBLE, T_U16, T_U32, T_U8, T_INT, T_BOOL, T_BASIS, T_ZONE, T_STOP, T_PATH } val_type;
 
@@ -75,6 +79,7 @@ void ig_target_settings_defaults(ig_target_settings *s)
     s->rcvbuf_bytes = 0;
     s->file_name[0] = '\0';
     s->n_keys_set = 0u;
+    s->n_weakened = 0u;
 }
 
 static key_desc kd(val_type t, void *p, double lo, double hi)
@@ -236,33 +241,20 @@ static void fmt_err(char *err, size_t len, const char *fmt, ...)
     va_end(ap);
 }
 
+/* decimal only: no hex float, no inf/nan (host_sim/common/ig_cli_args.h) */
 static bool parse_double(const char *v, double *out)
 {
-    if (*v == '\0') {
-        return false;
-    }
-    char *end = NULL;
-    errno = 0;
-    const double x = strtod(v, &end);
-    if ((end == v) || (*end != '\0') || (errno != 0) || !isfinite(x)) {
-        return false;
-    }
-    *out = x;
-    return true;
+    return ig_args_decimal(v, -HUGE_VAL, HUGE_VAL, out);
 }
 
+/* decimal or 0x hex, never octal */
 static bool parse_integer(const char *v, long long *out)
 {
-    if ((*v == '\0') || (*v == '+')) {
+    int64_t x = 0;
+    if (!ig_args_integer(v, INT64_MIN, INT64_MAX, &x)) {
         return false;
     }
-    char *end = NULL;
-    errno = 0;
-    const long long x = strtoll(v, &end, 0);
-    if ((end == v) || (*end != '\0') || (errno != 0)) {
-        return false;
-    }
-    *out = x;
+    *out = (long long)x;
     return true;
 }
 
@@ -288,7 +280,7 @@ static bool apply_value(ig_target_settings *s, const key_desc *d, const char *v,
     case T_FLOAT:
     case T_DOUBLE:
         if (!parse_double(v, &x)) {
-            fmt_err(msg, msg_len, "'%s' is not a finite number", v);
+            fmt_err(msg, msg_len, "'%s' is not a finite number (decimal only: no hex, inf or nan)", v);
             return false;
         }
         if ((x < d->min) || (x > d->max)) {
@@ -310,7 +302,7 @@ static bool apply_value(ig_target_settings *s, const key_desc *d, const char *v,
     case T_U32:
     case T_INT:
         if (!parse_integer(v, &i)) {
-            fmt_err(msg, msg_len, "'%s' is not an integer", v);
+            fmt_err(msg, msg_len, "'%s' is not an integer (decimal or 0x hex)", v);
             return false;
         }
         if (((double)i < d->min) || ((double)i > d->max)) {
@@ -468,6 +460,8 @@ ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_ta
     /* work on a copy: nothing is applied unless the whole file is good */
     static ig_target_settings work;
     work = *s;
+    static ig_config_override overrides[IG_CONFIG_MAX_WEAKENED];
+    size_t n_overrides = 0u;
     (void)snprintf(work.file_name, sizeof work.file_name, "%s", fname);
     size_t pos = 0u;
     uint32_t line_no = 0u;
@@ -522,12 +516,24 @@ ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_ta
             }
         }
         key_desc d;
-        if (!lookup(&work, key, &d)) {
+        const size_t ovl = strlen(IG_CONFIG_OVERRIDE_PREFIX);
+        const bool is_override = strncmp(key, IG_CONFIG_OVERRIDE_PREFIX, ovl) == 0;
+        if (!lookup(&work, is_override ? (key + ovl) : key, &d)) {
             fmt_err(err, err_len, "%s:%u: %s: unknown key (see docs/configuration.md)", fname, line_no, key);
             return IG_E_CONFIG;
         }
         char msg[320];
-        if (!apply_value(&work, &d, val, msg, sizeof msg)) {
+        if (is_override) { /* checked against the settings once the whole file is read */
+            if (n_overrides >= IG_CONFIG_MAX_WEAKENED) {
+                fmt_err(err, err_len, "%s:%u: %s: more than %u overrides", fname, line_no, key,
+                        IG_CONFIG_MAX_WEAKENED);
+                return IG_E_CONFIG;
+            }
+            ig_config_override *o = &overrides[n_overrides++];
+            (void)snprintf(o->key, sizeof o->key, "%s", key + ovl);
+            (void)snprintf(o->reason, sizeof o->reason, "%s", val);
+            o->line = line_no;
+        } else if (!apply_value(&work, &d, val, msg, sizeof msg)) {
             fmt_err(err, err_len, "%s:%u: %s: %s", fname, line_no, key, msg);
             return IG_E_RANGE;
         }
@@ -538,6 +544,14 @@ ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_ta
         (void)snprintf(work.key_set[work.n_keys_set], sizeof work.key_set[0], "%s", key);
         work.key_line[work.n_keys_set] = line_no;
         work.n_keys_set++;
+    }
+    const ig_status wst = ig_config_check_weakened(&work, s, overrides, n_overrides, err, err_len);
+    if (wst != IG_OK) {
+        return wst;
+    }
+    const ig_status ist = ig_config_check_ids(&work, -1, NULL, err, err_len);
+    if (ist != IG_OK) {
+        return ist;
     }
     *s = work;
     return IG_OK;

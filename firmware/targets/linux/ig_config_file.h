@@ -27,6 +27,20 @@
 #define IG_CONFIG_MAX_LINE 512u
 #define IG_CONFIG_PATH_MAX 256u
 #define IG_CONFIG_MAX_KEYS 256u /* distinct keys remembered for line lookup */
+#define IG_CONFIG_MAX_WEAKENED 16u
+
+/* A setting that weakens a default (docs/configuration.md, "Overrides"):
+ * a force or deflection limit above the published tolerance, the model
+ * uncertainty factor below its default, a region or contact case guarded
+ * by default switched off. Accepted only with `override.KEY = REASON`. */
+typedef struct {
+    char key[48];        /* e.g. "force_limit_N.nasal" */
+    char value[64];      /* as written */
+    char reference[96];  /* what it weakens, e.g. "published tolerance 340 N (models/core/ig_body.h)" */
+    char reason[160];    /* the override's text */
+    uint32_t line;       /* of the key */
+    uint32_t override_line;
+} ig_config_weakened;
 
 /* Everything the Linux target is configured with. */
 typedef struct {
@@ -44,6 +58,9 @@ typedef struct {
     uint16_t n_keys_set;
     char key_set[IG_CONFIG_MAX_KEYS][48];
     uint32_t key_line[IG_CONFIG_MAX_KEYS];
+    /* settings weaker than the defaults, each with its override */
+    uint16_t n_weakened;
+    ig_config_weakened weakened[IG_CONFIG_MAX_WEAKENED];
 } ig_target_settings;
 
 /* Defaults of the Linux-only part (no stop output device, no watchdog,
@@ -56,6 +73,25 @@ void ig_target_settings_defaults(ig_target_settings *s);
  * with a one-line message in err; *s unchanged then. */
 ig_status ig_config_parse(const char *text, size_t len, const char *fname, ig_target_settings *s, char *err,
                           size_t err_len);
+/* ig_config_parse also refuses, with FILE:LINE: KEY:
+ * - numbers other than the documented forms (floats decimal only, no hex
+ *   floats; integers decimal or 0x hex, never octal);
+ * - a setting weaker than the default without `override.KEY = REASON`,
+ *   and an override of a key that does not weaken anything (s->weakened
+ *   lists the accepted ones);
+ * - a CAN id used twice across profiles and directions, or a CiA 402 node
+ *   id used twice (ig_config_check_ids with no extra id). */
+
+/* Every CAN id the configuration gives the monitor, once: the native
+ * profile's ids (STATUS 0x100 .. HEARTBEAT 0x171, firmware/protocol/
+ * ig_native.h), the CiA 402 SYNC, each joint's TPDO and RPDO and its
+ * drive's heartbeat 0x700 + node id (CiA 301), and the CAN stop output;
+ * CiA 402 node ids distinct. extra_id (< 0: none) is a command-line id
+ * named extra_name (impactguard --sync-id), which may only equal the
+ * CiA 402 SYNC id. IG_OK, or IG_E_CONFIG with "FILE:LINE: KEY: ..." (the
+ * key set in the file, or the option) in err. */
+ig_status ig_config_check_ids(const ig_target_settings *s, int32_t extra_id, const char *extra_name, char *err,
+                              size_t err_len);
 
 /* Reads the file at path (at most IG_CONFIG_MAX_BYTES) and parses it.
  * IG_E_IO with "PATH: cannot read (reason)" if it cannot be read. */

@@ -192,6 +192,10 @@ int main(int argc, char **argv)
     if ((config_path != NULL) && (ig_config_load_file(config_path, &g_settings, err, sizeof err) != IG_OK)) {
         return fail2(err);
     }
+    /* the command line's cycle-start id against every configured id */
+    if (ig_config_check_ids(&g_settings, tick_sync ? (int32_t)sync_id : -1, "--sync-id", err, sizeof err) != IG_OK) {
+        return fail2(err);
+    }
 
     /* the monitor's own check before touching the interface, so a bad
      * configuration is reported (file, line, key) on any machine */

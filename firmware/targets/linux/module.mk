@@ -6,7 +6,7 @@
 # module.mk files, so the rule is written out here with literal library
 # paths (recipe variables are expanded late and are fine).
 IG_FW_LINUX_MK := 1
-HOST_SRCS  += firmware/targets/linux/ig_config_file.c firmware/targets/linux/ig_canlog.c
+HOST_SRCS  += firmware/targets/linux/ig_config_file.c firmware/targets/linux/ig_config_checks.c firmware/targets/linux/ig_canlog.c
 # the bus-synchronous cycle source (impactguard --tick sync, docs/simulator.md)
 HOST_SRCS  += firmware/targets/linux/ig_tick_sync.c
 HOST_PROGS += build/impactguard
