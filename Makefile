@@ -7,6 +7,7 @@
 #   make bench      benchmark figures, one per line: "bench: NAME VALUE UNIT"
 #   make demo       the main job: the monitor clamping a Panda near a face
 #   make fuzz       run every fuzz target for longer
+#   make mutation   mutation check of the safety-critical code (not in make test: slow)
 #   make clean
 #
 # Each module adds its sources to the lists below from its own module.mk
@@ -144,7 +145,7 @@ $(eval $(call VARIANT_RULES,fs32,$(CC),$(FS_FLAGS) -m32 -msse2 -mfpmath=sse))
 $(eval $(call VARIANT_RULES,arm,$(ARM_CC),$(ARM_FLAGS)))
 
 # ---- top-level targets --------------------------------------------------
-.PHONY: all test check bench demo fuzz firmware clean deps host-tests asan-tests fuzz-bins gate-objs
+.PHONY: all test check bench demo fuzz firmware clean mutation deps host-tests asan-tests fuzz-bins gate-objs
 all: build/ig-sim $(HOST_PROGS)
 host-tests: $(HOST_TESTS)
 asan-tests: $(ASAN_TESTS)
@@ -175,6 +176,11 @@ fuzz: fuzz-bins
 .PHONY: firmware-if-any
 firmware-if-any: $(if $(FIRMWARE_TARGETS),firmware)
 firmware: $(FIRMWARE_TARGETS)
+
+# a fixed list of mutations (scripts/mutation/mutations.txt), each applied
+# alone to a scratch copy in build/mutation; report in build/mutation/report.md
+mutation: all
+	@scripts/mutation/run_mutation.py
 
 # DEMO_CMD is set by host_sim (the demo harness); the fallback shows one
 # collision the model predicts, so the command works at every commit.

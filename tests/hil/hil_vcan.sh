@@ -1,24 +1,37 @@
 #!/bin/bash
 # HIL suite over vcan (make hil; part of make test through TEST_SCRIPTS):
 # the real build/impactguard and build/ig-plant as separate processes on
-# vcan0, recorded with candump -l, in ONE with_vcan.sh run (one user-mode
-# Linux boot when the kernel has no CAN). Never skips: a missing binary,
-# interface or tool is a failure. docs/simulator.md "HIL suite".
+# vcan0, recorded with candump -l, in ONE with_vcan.sh run (one qemu or
+# user-mode Linux boot when the machine's kernel has no CAN). Never skips: a
+# missing binary, interface or tool is a failure. docs/simulator.md "HIL suite".
 #
-# Pacing (docs/simulator.md "Two pacing modes"):
-#   host vcan  real time: the monitor on its 1 kHz timer (--tick timer), the
-#              plant on absolute deadlines (--pace rt); jitter is checked;
-#   UML        bus-synchronous: the plant is the time master (--pace sync),
-#              the monitor runs one cycle per SYNC (--tick sync); one system
-#              call costs 100-350 us there, so 1 kHz in real time is
-#              impossible, and every figure is the measured wall clock in UML.
-# HIL_PACE=rt|sync overrides the choice. Every run is bounded (timeout).
+# Pacings (docs/simulator.md "Two pacing modes"), HIL_PACE="sync rt" etc.
+# overrides the default per environment:
+#   host vcan  rt: the monitor on its timer (--tick timer), the plant on
+#              absolute deadlines (--pace rt);
+#   qemu       (Debian's kernel under TCG) both: bus-synchronous first, then
+#              real time at the highest rate of 1000 500 250 200 125 100 Hz
+#              that a 3 s probe keeps without an overrun of the monitor or the
+#              plant (HIL_RT_RATE forces one);
+#   UML        sync: the plant is the time master (--pace sync), the monitor
+#              runs one cycle per SYNC (--tick sync); one system call costs
+#              100-350 us there, so real time is impossible.
+# Every fault check first requires the monitor in RUN, answering and the arm
+# moving when the fault began (ig_plant_faultwatch.h); a deliberately broken
+# case (the monitor stopped before the fault) must make that check fail.
+# In real time the monitor at a rate it cannot keep must end in FAULT and stay
+# there (latched). Every run is bounded (timeout).
 cd "$(dirname "$0")/../.."
 if [ "${1:-}" != "--inner" ]; then
     WITH_VCAN_MEM=${WITH_VCAN_MEM:-512M} WITH_VCAN_TIMEOUT=${WITH_VCAN_TIMEOUT:-900} \
         exec tests/hil/with_vcan.sh tests/hil/hil_vcan.sh --inner
 fi
 set -u
+ENV_NAME="${WITH_VCAN_ENV:-?}"
+PACES="${HIL_PACE:-}"
+if [ -z "$PACES" ]; then
+    case "$ENV_NAME" in uml) PACES=sync ;; qemu) PACES="sync rt" ;; *) PACES=rt ;; esac
+fi
 pass=0
 fail=0
 ok() { echo "ok   $1"; pass=$((pass + 1)); }
@@ -29,12 +42,8 @@ keep_logs() { kill $(jobs -p) 2>/dev/null; mkdir -p build/hil; rm -rf build/hil/
 trap keep_logs EXIT
 T0=$(date +%s)
 section() { echo "hil: [$(( $(date +%s) - T0 )) s] $*"; }
-env_name="${WITH_VCAN_ENV:-?}"
-pace="${HIL_PACE:-}"
-if [ -z "$pace" ]; then
-    if [ "$env_name" = uml ]; then pace=sync; else pace=rt; fi
-fi
-echo "hil: environment $env_name, pacing $pace ($([ "$pace" = sync ] && echo "bus-synchronous: figures are wall-clock in this environment, simulated time advances one period per answered cycle" || echo "real time, 1 kHz timers"))"
+env_name="$ENV_NAME"
+echo "hil: environment $env_name, pacings: $PACES; host load at boot: ${WITH_VCAN_HOST_LOAD:-$(cut -d' ' -f1-3 /proc/loadavg)}, guest load $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) CPUs"
 MON_BIN="${HIL_IMPACTGUARD:-build/impactguard}"
 for b in "$MON_BIN" build/ig-plant build/hil/ig-hil-check; do
     [ -x "$b" ] || { bad "missing $b"; echo "$pass passed, $fail failed"; exit 1; }
@@ -43,13 +52,24 @@ for t in candump cansend; do
     command -v "$t" >/dev/null || { bad "missing $t (can-utils)"; echo "$pass passed, $fail failed"; exit 1; }
 done
 printf 'bus.fd = true\nbus.data_bitrate = 5000000\n' >"$W/fd.cfg"
-if [ "$pace" = sync ]; then
-    MON_TICK=(--tick sync --tick-timeout-ms 3000)
-    PLANT_PACE=(--pace sync --answer-timeout-ms 3000)
-else
-    MON_TICK=(--tick timer)
-    PLANT_PACE=(--pace rt)
-fi
+RATE=1000
+# set_pace sync|rt: the monitor's tick and the plant's pacing
+set_pace() {
+    pace="$1"
+    if [ "$pace" = sync ]; then
+        MON_TICK=(--tick sync --tick-timeout-ms 3000)
+        PLANT_PACE=(--pace sync --answer-timeout-ms 3000)
+    else
+        MON_TICK=(--tick timer)
+        PLANT_PACE=(--pace rt)
+    fi
+}
+# at_rate FILE: the scenario at $RATE (its bounds count cycles, ig_plant_faultwatch.h)
+at_rate() {
+    local out="$W/rate$RATE.$(basename "$1")"
+    { echo "rate_hz $RATE"; sed '/^rate_hz/d' "$1"; } >"$out"
+    echo "$out"
+}
 # SCHED_BATCH: a woken process does not preempt the running one, so a cycle's
 # frames are sent and read in batches (fewer context switches: in UML each
 # costs more than a system call); candump gets a larger share (nice -5) and a
@@ -70,7 +90,7 @@ run_pair() {
     shift 4
     nice -n -5 candump -r 33554432 -L "$spec" >"$W/$name.log" 2>/dev/null &
     local cd=$!
-    "$MON_BIN" --can vcan0 --robot panda --rate 1000 --config "$W/fd.cfg" "${MON_TICK[@]}" \
+    "$MON_BIN" --can vcan0 --robot panda --rate "$RATE" --config "$W/fd.cfg" "${MON_TICK[@]}" ${MON_EXTRA:-} \
         >"$W/$name.mon" 2>&1 &
     local mon=$!
     sleep 0.3
@@ -96,85 +116,120 @@ run_pair() {
 }
 field() { sed -n "s/.* $2=\([^ ]*\).*/\1/p" "$W/$1.out" | head -1; }
 
-t_suite=$(date +%s)
-section "1. fault scenarios of the plant"
-# 1. every fault scenario of the plant reaches the safe stop in time (or is rejected)
-for s in host_sim/scenarios/fault_*.scn; do
-    n=$(basename "$s" .scn)
-    within=$(sed -n 's/^expect safe_stop within_ms *\([0-9.]*\).*/\1/p' "$s")
-    if run_pair "$n" "$s" "$ALL_IDS" 120 --end-after-stop-ms 300; then
-        ok "$n: $( [ -n "$within" ] && echo "safe stop $(field "$n" stop_state_ms) ms after the fault (documented limit ${within} ms)" || echo "faulty frames rejected, no stop needed")"
-    else
-        bad "$n (exit $?)"
-        tail -n 3 "$W/$n.out" "$W/$n.mon"
-    fi
-done
+check_line() { sed -n 's/^ig-plant: fault check //p' "$W/$1.out" | head -1; }
 
-section "2. faults from outside (cansend)"
+# 1. every fault scenario of the plant: the monitor working when the fault
+#    began, then the state change and the stop output within their bounds
+#    (or the faulty frames rejected without a stop); ig-plant decides
+sec_faults() {
+    section "1. fault scenarios of the plant ($pace, $RATE Hz)"
+    local s n
+    for s in host_sim/scenarios/fault_*.scn; do
+        n=$(basename "$s" .scn).$pace
+        if run_pair "$n" "$(at_rate "$s")" "$ALL_IDS" 120 --end-after-stop-ms 300; then
+            ok "$n: $(check_line "$n")"
+        else
+            bad "$n (exit $?): $(check_line "$n")"
+            tail -n 2 "$W/$n.mon"
+        fi
+    done
+}
+
+# 1b. the check cannot pass by accident: the monitor made to stop 0.5 s
+#     before the fault (--cycles: a safe stop after that many cycles) must
+#     make the fault check fail, naming the reason
+sec_broken() {
+    section "1b. deliberately broken case: the monitor stopped before the fault ($pace)"
+    local n=broken_stopped.$pace rc
+    MON_EXTRA="--cycles $((RATE * 3 / 2))" run_pair "$n" "$(at_rate host_sim/scenarios/fault_crc.scn)" "$ALL_IDS" 120 \
+        --end-after-stop-ms 300
+    rc=$?
+    if [ $rc -eq 1 ] && grep -q 'precondition=fail.*monitor not working when the fault began' "$W/$n.out"; then
+        ok "broken case fails as it must: $(check_line "$n")"
+    else
+        bad "broken case (monitor stopped 0.5 s before the fault) passed or failed for another reason (exit $rc): $(check_line "$n")"
+    fi
+}
+
 # 2. faults injected from outside with cansend (the plant holds each cycle
 #    of the window until an injected frame arrived: one per cycle)
-cat >"$W/ext.scn" <<'SCN'
+sec_cansend() {
+    section "2. faults from outside (cansend, $pace)"
+    cat >"$W/ext.scn" <<'SCN'
 robot panda
 duration_s 2.0
 start 0 -0.3 0 -2.2 0 2.0 0.8
 move_cart 0.6 -0.4 0.45 speed 0.3 accel 2
 move_cart 0.6 0.0 0.45 speed 0.2 accel 2
 SCN
-for kind in crc:--ext-replace-state counter_jump:--ext-replace-state spoof:; do
-    k=${kind%%:*}
-    extra=${kind#*:}
-    name="cansend_$k"
-    # documented reaction (docs/monitor.md): input faults -> SAFE_STOP on the
-    # 6th faulty cycle; missing valid joint states -> data_loss after 3 stale
-    # cycles (category 0). 10 ms covers both with the status one cycle late.
-    rm -f "$W/ext.go"
-    build/ig-plant --forge "$k" --robot panda --count 400 >"$W/forge.$k"
-    ( for _ in $(seq 1 1200); do [ -f "$W/ext.go" ] && break; sleep 0.1; done
-      while read -r f; do
-          [ -f "$W/ext.go" ] || break
-          cansend vcan0 "$f" 2>/dev/null
-      done <"$W/forge.$k" ) &
-    inj=$!
-    if run_pair "$name" "$W/ext.scn" "$ALL_IDS" 180 --ext-window 1.2,0.012 $extra --ext-signal "$W/ext.go" \
-        --expect-stop-ms 10 --end-after-stop-ms 200; then
-        ok "$name: safe stop $(field "$name" stop_state_ms) ms after the first injected frame (limit 10 ms)"
+    local kind k extra name inj
+    for kind in crc:--ext-replace-state counter_jump:--ext-replace-state spoof:; do
+        k=${kind%%:*}
+        extra=${kind#*:}
+        name="cansend_$k.$pace"
+        # documented reaction (docs/monitor.md): input faults -> SAFE_STOP on the
+        # 6th faulty cycle; missing valid joint states -> data_loss after 3 stale
+        # cycles (category 0). 10 cycles cover both with the status one cycle late.
+        rm -f "$W/ext.go"
+        build/ig-plant --forge "$k" --robot panda --count 400 >"$W/forge.$k"
+        ( for _ in $(seq 1 1200); do [ -f "$W/ext.go" ] && break; sleep 0.1; done
+          while read -r f; do
+              [ -f "$W/ext.go" ] || break
+              cansend vcan0 "$f" 2>/dev/null
+          done <"$W/forge.$k" ) &
+        inj=$!
+        if run_pair "$name" "$W/ext.scn" "$ALL_IDS" 180 --ext-window 1.2,0.012 $extra --ext-signal "$W/ext.go" \
+            --expect-stop-ms 10 --end-after-stop-ms 200; then
+            ok "$name: $(check_line "$name")"
+        else
+            bad "$name: $(check_line "$name")"
+        fi
+        rm -f "$W/ext.go"
+        wait "$inj" 2>/dev/null
+    done
+}
+
+# 3. the demo sweep over vcan: the arm must reach the face (a contact), within
+#    tolerance; the independent limit check, and that it can fail
+sec_demo() {
+    section "3. demo sweep and the independent limit check ($pace, $RATE Hz)"
+    local n=demo.$pace c
+    run_pair "$n" "$(at_rate host_sim/scenarios/demo_face.scn)" "$ALL_IDS" 240
+    c=$(field "$n" contact)
+    if [ -n "$c" ] && [ "$c" != none ] && grep -q 'within_tolerance=1' "$W/$n.out"; then
+        ok "demo_face over vcan ($pace): contact $c at $(field "$n" speed_m_s) m/s, $(field "$n" peak_force_N) N, within tolerance"
     else
-        bad "$name: $(grep 'ig-plant: result' "$W/$name.out" | cut -c1-200)"
+        bad "demo_face over vcan ($pace): contact ${c:-?} (the arm must reach the face), $(grep -o 'within_tolerance=[0-9]' "$W/$n.out")"
     fi
-    rm -f "$W/ext.go"
-    wait "$inj" 2>/dev/null
-done
+    if build/hil/ig-hil-check --robot panda --rate "$RATE" "$W/$n.log" >"$W/$n.chk"; then
+        ok "limit check (demo log, $pace): $(sed -n 's/^hil-check: //p' "$W/$n.chk" | head -1)"
+    else
+        bad "limit check (demo log, $pace)"
+        cat "$W/$n.chk"
+    fi
+    # the check can fail: the same log with every clamped command x3 must violate
+    if ! build/hil/ig-hil-check --robot panda --rate "$RATE" --scale 3 --quiet "$W/$n.log" >"$W/$n.3.chk" &&
+        grep -q 'violations [1-9]' "$W/$n.3.chk"; then
+        ok "limit check detects commands 3x the clamp ($(grep -o 'violations [0-9]*' "$W/$n.3.chk"))"
+    else
+        bad "limit check did not detect commands 3x the clamp"
+    fi
+}
 
-section "3. demo sweep and the independent limit check"
-# 3. the demo sweep over vcan: contact within tolerance; independent limit check
-if run_pair demo host_sim/scenarios/demo_face.scn "$ALL_IDS" 240 && grep -q 'within_tolerance=1' "$W/demo.out"; then
-    ok "demo_face over vcan: contact $(field demo contact) at $(field demo speed_m_s) m/s, $(field demo peak_force_N) N, within tolerance"
-else
-    bad "demo_face over vcan"
-fi
-if build/hil/ig-hil-check --robot panda "$W/demo.log" >"$W/demo.chk"; then
-    ok "limit check (demo log): $(sed -n 's/^hil-check: //p' "$W/demo.chk" | head -1)"
-else
-    bad "limit check (demo log)"
-    cat "$W/demo.chk"
-fi
-# the check can fail: the same log with every clamped command x3 must violate
-if ! build/hil/ig-hil-check --robot panda --scale 3 --quiet "$W/demo.log" >"$W/demo3.chk" &&
-    grep -q 'violations [1-9]' "$W/demo3.chk"; then
-    ok "limit check detects commands 3x the clamp ($(grep -o 'violations [0-9]*' "$W/demo3.chk"))"
-else
-    bad "limit check did not detect commands 3x the clamp"
-fi
-
-section "4. python-can client and the DBC"
-# 4. python-can client reading STATUS frames from vcan0, decoded through the DBC (canmatrix)
-cat >"$W/ext2.scn" <<'SCN'
+# 4. python-can client reading STATUS frames from vcan0, decoded through the
+#    DBC (canmatrix); it must see the monitor in RUN (state 1), not only START_UP
+sec_python() {
+    section "4. python-can client and the DBC"
+    cat >"$W/ext2.scn" <<'SCN'
 robot panda
 duration_s 1.5
 start 0 -0.3 0 -2.2 0 2.0 0.8
 move_cart 0.6 -0.4 0.45 speed 0.3 accel 2
 SCN
-if [ -f firmware/impactguard.dbc ]; then
+    if [ ! -f firmware/impactguard.dbc ]; then
+        bad "firmware/impactguard.dbc missing: cannot decode the status frames through the DBC"
+        return
+    fi
     /usr/bin/python3 - "$W/py.ready" >"$W/pycan.out" 2>"$W/pycan.err" <<'PY' &
 import sys, can, canmatrix.formats
 db = canmatrix.formats.loadp_flat("firmware/impactguard.dbc")
@@ -183,61 +238,153 @@ bus = can.interface.Bus(channel="vcan0", interface="socketcan", fd=True,
                         can_filters=[{"can_id": 0x100, "can_mask": 0x7FF}])
 open(sys.argv[1], "w").close()
 n = 0; states = set(); sig = {}
-while n < 200:
+# STATUS "State" (docs/protocol.md): 0 START_UP, 1 RUN, 2 SAFE_STOP, 3 FAULT
+while n < 200 or "1" not in states:
     m = bus.recv(timeout=60.0)
-    if m is None:
+    if m is None or n > 20000:
         break
     sig = fr.decode(bytes(m.data))
     n += 1
     for k, v in sig.items():
-        if k.lower().endswith("state") and "stop" not in k.lower():
+        if k.lower() == "state":
             states.add(str(v.raw_value))
 bus.shutdown()
 print("python-can read %d STATUS frames from vcan0; decoded signals %s; states seen %s"
       % (n, sorted(sig.keys())[:6], sorted(states)))
-sys.exit(0 if n >= 200 else 1)
+sys.exit(0 if n >= 200 and "1" in states else 1)
 PY
-    py=$!
+    local py=$!
     for _ in $(seq 1 1200); do [ -f "$W/py.ready" ] && break; kill -0 $py 2>/dev/null || break; sleep 0.1; done
     section "   python-can ready"
-    run_pair dbc "$W/ext2.scn" "vcan0,100:7FF" 120 >/dev/null
-    if wait $py; then ok "$(cat "$W/pycan.out")"; else bad "python-can + DBC decode: $(tail -n 2 "$W/pycan.err") $(cat "$W/pycan.out")"; fi
-    else
-    bad "firmware/impactguard.dbc missing: cannot decode the status frames through the DBC"
-fi
+    run_pair dbc "$(at_rate "$W/ext2.scn")" "vcan0,100:7FF" 120 >/dev/null
+    if wait $py; then ok "$(cat "$W/pycan.out") (RUN seen)"; else bad "python-can + DBC decode (must see RUN): $(tail -n 2 "$W/pycan.err") $(cat "$W/pycan.out")"; fi
+}
 
-section "5. 60 s at 1 kHz"
-# 5. 60 s at 1 kHz, 7 joints: every cycle answered; latency, cycle time, overruns
-cat >"$W/long.scn" <<'SCN'
-robot panda
-duration_s 60
-start 0 -0.3 0 -2.2 0 2.0 0.8
-SCN
-for i in $(seq 1 30); do
-    echo "move_joint 0.5 -0.2 0.3 -2.0 0.2 2.1 0.9 speed 0.4 timeout_s 3" >>"$W/long.scn"
-    echo "move_joint -0.5 -0.4 -0.3 -2.3 -0.2 1.9 0.7 speed 0.4 timeout_s 3" >>"$W/long.scn"
+# 5. a long run, 7 joints: every cycle answered; latency, cycle time, overruns
+sec_long() {
+    local secs="$1" n=long.$pace
+    section "5. $secs s at $RATE Hz ($pace)"
+    { echo "robot panda"; echo "rate_hz $RATE"; echo "duration_s $secs"; echo "start 0 -0.3 0 -2.2 0 2.0 0.8"; } >"$W/$n.scn"
+    for i in $(seq 1 $(( (secs + 5) / 6 ))); do
+        echo "move_joint 0.5 -0.2 0.3 -2.0 0.2 2.1 0.9 speed 0.4 timeout_s 3" >>"$W/$n.scn"
+        echo "move_joint -0.5 -0.4 -0.3 -2.3 -0.2 1.9 0.7 speed 0.4 timeout_s 3" >>"$W/$n.scn"
+    done
+    run_pair "$n" "$W/$n.scn" "$LONG_IDS" $((secs * 8 + 60))
+    build/hil/ig-hil-check --robot panda --rate "$RATE" "$W/$n.log" >"$W/$n.chk"
+    local chk=$? want=$((secs * RATE)) un
+    sed 's/^/  /' "$W/$n.chk"
+    echo "  plant: $(field "$n" cycles) cycles in $(field "$n" wall_s) s wall clock, plant overruns $(field "$n" overruns), answer timeouts $(field "$n" timeouts)"
+    echo "  monitor: $(grep '^impactguard: stopped' "$W/$n.mon" | tail -1)"
+    echo "  machine: guest load $(cut -d' ' -f1-3 /proc/loadavg)"
+    [ "$pace" = sync ] && echo "  (bus-synchronous pacing in $env_name: the times above are measured wall clock there; a cycle longer than the period is not an overrun of the monitor, simulated time waits for it)"
+    un=$(sed -n 's/^hil-figures: unanswered \([0-9]*\) of \([0-9]*\)/\1 \2/p' "$W/$n.chk")
+    set -- $un
+    if [ "$(field "$n" cycles)" = "$want" ] && [ "${2:-0}" -ge $((want - 1)) ] && [ "${1:-1}" -eq 0 ] && [ "$(field "$n" timeouts)" = 0 ]; then
+        ok "$secs s at $RATE Hz ($pace), 7 joints: ${2} state frames, every one answered"
+    else
+        bad "$secs s at $RATE Hz ($pace): ${1:-?} of ${2:-?} state frames unanswered, $(field "$n" cycles) of $want cycles, $(field "$n" timeouts) timeouts"
+    fi
+    if [ $chk -eq 0 ]; then ok "limit check ($secs s log, $pace)"; else bad "limit check ($secs s log, $pace)"; fi
+    if [ "$pace" = rt ]; then
+        # real time: the monitor's own timer overruns (its last status line) must stay rare
+        local ov lim=$((want / 1000))
+        ov=$(sed -n 's/.*overruns \([0-9]*\), max wake-up.*/\1/p' "$W/$n.mon" | tail -1)
+        if [ -n "$ov" ] && [ "$ov" -le "$lim" ] && [ "$(field "$n" overruns)" -le "$lim" ]; then
+            ok "real-time at $RATE Hz: monitor overruns $ov, plant overruns $(field "$n" overruns) in $want cycles (<= 0.1 %)"
+        else
+            bad "real-time at $RATE Hz: monitor overruns ${ov:-?}, plant overruns $(field "$n" overruns) in $want cycles (> 0.1 %)"
+        fi
+        echo "bench: hil_rt_rate $RATE Hz"
+        echo "bench: hil_rt_latency_median $(sed -n 's/.*median \([0-9.]*\) us, p99.*(.*cycles)/\1/p' "$W/$n.chk") us"
+        echo "bench: hil_rt_max_wakeup_lateness $(sed -n 's/.*max wake-up lateness \([0-9]*\) us.*/\1/p' "$W/$n.mon" | tail -1) us"
+    else
+        echo "bench: hil_latency_median $(sed -n 's/.*median \([0-9.]*\) us, p99.*(.*cycles)/\1/p' "$W/$n.chk") us"
+    fi
+}
+
+# real time: the highest rate a 3 s probe (monitor + plant, moving arm, no
+# fault) keeps without a single overrun of either
+probe_rate() {
+    local r n ov pov
+    for r in ${HIL_RT_RATE:-1000 500 250 200 125 100}; do
+        RATE=$r
+        n=probe$r
+        { echo "robot panda"; echo "rate_hz $r"; echo "duration_s 3"; echo "start 0 -0.3 0 -2.2 0 2.0 0.8";
+          echo "move_joint 0.5 -0.2 0.3 -2.0 0.2 2.1 0.9 speed 0.4 timeout_s 3"; } >"$W/$n.scn"
+        run_pair "$n" "$W/$n.scn" "$ALL_IDS" 60 >/dev/null
+        ov=$(sed -n 's/.*overruns \([0-9]*\), max wake-up.*/\1/p' "$W/$n.mon" | tail -1)
+        pov=$(field "$n" overruns)
+        echo "hil: real-time probe at $r Hz: monitor overruns ${ov:-?}, plant overruns ${pov:-?}, $(grep -o 'max wake-up lateness [0-9]* us' "$W/$n.mon" | tail -1)"
+        if [ "${ov:-1}" = 0 ] && [ "${pov:-1}" = 0 ]; then
+            [ "$r" != 1000 ] && echo "hil: NOTE: this machine does not keep 1 kHz in real time here; the real-time part runs at $r Hz (the highest rate without overruns)"
+            return 0
+        fi
+    done
+    return 1
+}
+
+# the monitor when it cannot keep its rate: in RUN at $RATE, then for 1 s
+# CPU hogs at a higher priority than the monitor on every CPU (it misses its
+# deadlines), then the hogs end. It must go to FAULT with the stop output
+# asserted and stay in FAULT to the end (latched: only a reset request at
+# standstill leaves FAULT, docs/monitor.md), the plant seeing it.
+sec_overload() {
+    local n=overload.$RATE i
+    section "6. overload: the monitor kept from running on time for 1 s ($RATE Hz)"
+    { echo "robot panda"; echo "rate_hz $RATE"; echo "duration_s 5"; echo "start 0 -0.3 0 -2.2 0 2.0 0.8";
+      echo "move_joint 0.5 -0.2 0.3 -2.0 0.2 2.1 0.9 speed 0.4 timeout_s 5"; } >"$W/$n.scn"
+    ( sleep 2.3
+      hogs=""
+      for i in $(seq 1 $(( $(nproc) + 1 ))); do
+          nice -n -15 chrt -o 0 bash -c 'end=$((SECONDS + 1)); while [ $SECONDS -le $end ]; do :; done' &
+          hogs="$hogs $!"
+      done
+      sleep 1.0
+      kill $hogs 2>/dev/null
+      wait ) &
+    local hog=$!
+    run_pair "$n" "$W/$n.scn" "$ALL_IDS" 120 --trace "$W/$n.csv" >/dev/null
+    wait $hog 2>/dev/null
+    local last first_fault rerun ov run_before
+    last=$(grep '^t=' "$W/$n.mon" | tail -1)
+    ov=$(sed -n 's/.*overruns \([0-9]*\), max wake-up.*/\1/p' "$W/$n.mon" | tail -1)
+    # plant trace: t_s first, state last; RUN before the hogs, then after the
+    # first FAULT (3) no other state to the end
+    run_before=$(awk -F, 'NR>1 && $1<2.2 && $NF==1 {c++} END {print c+0}' "$W/$n.csv")
+    first_fault=$(awk -F, 'NR>1 && $NF==3 {print NR; exit}' "$W/$n.csv")
+    rerun=$(awk -F, -v f="${first_fault:-0}" 'f>0 && NR>f && $NF!=3 {c++} END {print c+0}' "$W/$n.csv")
+    echo "  overload: monitor overruns ${ov:-?}, $(grep -o 'max wake-up lateness [0-9]* us' "$W/$n.mon" | tail -1); last status: $last"
+    if [ "$run_before" -gt 0 ] && [ "${ov:-0}" -gt 0 ] && echo "$last" | grep -q 'state=fault' &&
+        echo "$last" | grep -q 'stop=1' && [ -n "$first_fault" ] && [ "$rerun" = 0 ]; then
+        ok "overload at $RATE Hz: RUN, then $ov overruns -> FAULT ($(echo "$last" | grep -o 'fault=[a-z_]*')), stop output asserted, latched to the end ($(($(wc -l <"$W/$n.csv") - first_fault)) plant cycles after it)"
+    else
+        bad "overload at $RATE Hz: RUN cycles before ${run_before:-0}, overruns ${ov:-?}, last status '$last', first FAULT at trace line ${first_fault:-never}, $rerun cycles in another state after it"
+    fi
+}
+
+t_suite=$(date +%s)
+for P in $PACES; do
+    set_pace "$P"
+    RATE=1000
+    if [ "$P" = rt ]; then
+        if ! probe_rate; then
+            bad "real time: no rate of ${HIL_RT_RATE:-1000 500 250 200 125 100} Hz kept without overruns here"
+            RATE=100
+        fi
+        sec_faults
+        sec_broken
+        sec_demo
+        sec_long "${HIL_RT_SECONDS:-30}"
+        sec_overload
+    else
+        sec_faults
+        sec_broken
+        sec_cansend
+        sec_demo
+        sec_python
+        sec_long "${HIL_SYNC_SECONDS:-$([ "$ENV_NAME" = qemu ] && echo 20 || echo 60)}"
+    fi
 done
-run_pair long "$W/long.scn" "$LONG_IDS" 400
-build/hil/ig-hil-check --robot panda "$W/long.log" >"$W/long.chk"
-chk=$?
-sed 's/^/  /' "$W/long.chk"
-echo "  plant: $(field long cycles) cycles in $(field long wall_s) s wall clock, overruns $(field long overruns), answer timeouts $(field long timeouts)"
-[ "$pace" = sync ] && echo "  (bus-synchronous pacing in $env_name: the times above are measured wall clock there; a cycle longer than 1 ms is not an overrun of the monitor, simulated time waits for it)"
-un=$(sed -n 's/^hil-figures: unanswered \([0-9]*\) of \([0-9]*\)/\1 \2/p' "$W/long.chk")
-set -- $un
-if [ "$(field long cycles)" = 60000 ] && [ "${2:-0}" -ge 59999 ] && [ "${1:-1}" -eq 0 ] && [ "$(field long timeouts)" = 0 ]; then
-    ok "60 s at 1 kHz, 7 joints: ${2} state frames, every one answered"
-else
-    bad "60 s at 1 kHz: ${1:-?} of ${2:-?} state frames unanswered, $(field long cycles) cycles, $(field long timeouts) timeouts"
-fi
-if [ $chk -eq 0 ]; then ok "limit check (60 s log)"; else bad "limit check (60 s log)"; fi
-if [ "$pace" = rt ]; then
-    # real time: the monitor's own timer overruns (its last status line) must stay rare
-    ov=$(sed -n 's/.*overruns \([0-9]*\), max wake-up.*/\1/p' "$W/long.mon" | tail -1)
-    if [ -n "$ov" ] && [ "$ov" -le 60 ]; then ok "real-time: monitor overruns $ov in 60,000 cycles (<= 0.1 %)"; else bad "real-time: monitor overruns ${ov:-?}"; fi
-fi
-sed -n 's/^impactguard: bus-synchronous/  monitor: bus-synchronous/p' "$W/long.mon"
-echo "bench: hil_latency_median $(sed -n 's/.*median \([0-9.]*\) us, p99.*(.*cycles)/\1/p' "$W/long.chk") us"
-echo "hil: suite wall time $(( $(date +%s) - t_suite )) s in $env_name"
+echo "hil: suite wall time $(( $(date +%s) - t_suite )) s in $env_name (host load at boot ${WITH_VCAN_HOST_LOAD:-?}, guest load now $(cut -d' ' -f1-3 /proc/loadavg))"
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -12,14 +12,14 @@
 # files in $W (9p writes go straight to the host's file system).
 #
 # Environment (set by with_vcan.sh): WITH_VCAN_TIMEOUT, WITH_VCAN_MEM,
-# WITH_VCAN_VERBOSE, WITH_VCAN_STREAM, WITH_VCAN_SMP (vCPUs, default 2),
+# WITH_VCAN_VERBOSE, WITH_VCAN_STREAM, WITH_VCAN_SMP (vCPUs, default 1: with one vCPU the guest keeps the TSC clocksource and a bus-synchronous cycle is 3x faster than with two, measured),
 # WITH_VCAN_KERNEL (a /boot/vmlinuz-* to use; default the newest with vcan).
 # Exit status: CMD's; 124 on timeout; 125 when the guest cannot be set up.
 set -u
 me="with_vcan.sh(qemu)"
 tmo="${WITH_VCAN_TIMEOUT:-1800}"
 mem="${WITH_VCAN_MEM:-512M}"
-smp="${WITH_VCAN_SMP:-2}"
+smp="${WITH_VCAN_SMP:-1}"
 
 die() {
     echo "$me: FAIL: $*" >&2

@@ -23,7 +23,7 @@
 #   WITH_VCAN_MODE=auto|host|qemu|uml   force a path (default auto)
 #   WITH_VCAN_TIMEOUT=SECONDS      limit for the whole run (default 1800)
 #   WITH_VCAN_MEM=256M             UML/qemu guest memory (qemu default 512M)
-#   WITH_VCAN_SMP=2                qemu guest vCPUs
+#   WITH_VCAN_SMP=1                qemu guest vCPUs
 #   WITH_VCAN_VERBOSE=1            print the UML console log as well
 #   WITH_VCAN_STREAM=1             UML: show CMD's stdout while it runs (through
 #                                  the UML console, which the host reads at once;
@@ -37,6 +37,8 @@ if [ $# -lt 1 ]; then
     exit 2
 fi
 mode="${WITH_VCAN_MODE:-auto}"
+# the machine's load when the run began (inside qemu/UML /proc is the guest's)
+export WITH_VCAN_HOST_LOAD="${WITH_VCAN_HOST_LOAD:-$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)}"
 tmo="${WITH_VCAN_TIMEOUT:-1800}"
 mem="${WITH_VCAN_MEM:-256M}"
 case "$mode" in auto | host | qemu | uml) ;; *)
