@@ -13,5 +13,6 @@ int ig_sim_cmd_map(int argc, char **argv);     /* models/safety_map (issue 3) */
 int ig_sim_cmd_reflect(int argc, char **argv); /* models/rbd (issue 4) */
 int ig_sim_cmd_urdf2c(int argc, char **argv);  /* models/urdf (issue 4) */
 int ig_sim_cmd_limit(int argc, char **argv);   /* firmware/monitor (issue 5) */
+int ig_sim_cmd_validate(int argc, char **argv); /* models/collision vs the paper (issue 13) */
 
 #endif

@@ -21,6 +21,7 @@ static const subcommand k_subcommands[] = {
     {"reflect", ig_sim_cmd_reflect, "reflected mass of a monitored point of a shipped robot"},
     {"urdf2c", ig_sim_cmd_urdf2c, "convert a URDF into a C robot description"},
     {"limit", ig_sim_cmd_limit, "run one monitor step on the host and print its decisions"},
+    {"validate", ig_sim_cmd_validate, "the model against every published cell of the paper; covering check of U"},
 };
 
 static void usage(FILE *out)
@@ -52,7 +53,7 @@ int main(int argc, char **argv)
             return k_subcommands[i].run(argc - 1, argv + 1);
         }
     }
-    fprintf(stderr, "ig-sim: unknown command '%s' (accepted: collide, table, iso, map, reflect, urdf2c, limit)\n",
+    fprintf(stderr, "ig-sim: unknown command '%s' (accepted: collide, table, iso, map, reflect, urdf2c, limit, validate)\n",
             argv[1]);
     return 2;
 }

@@ -178,14 +178,21 @@ static void contact_force(const sim_ctx *c, const double pi_[2], const double vi
         nx = c->n0[0];
         ny = c->n0[1];
     }
+    /* d delta / dt = -n . (v_i - v_e) */
+    double delta_rate = -(nx * (vi[0] - v_r) + ny * vi[1]);
     double fc = (delta > 0.0) ? c->k_c * delta : 0.0;
+    if ((fc > 0.0) && (c->p->contact_hc_damping_s_m > 0.0)) {
+        /* Hunt-Crossley-like dissipation k delta (1 + lambda delta'), never
+         * pulling (a hypothesis of docs/model.md; the paper's eq. 7 is
+         * Hooke's law, lambda = 0 by default) */
+        fc = fmax(0.0, fc * (1.0 + c->p->contact_hc_damping_s_m * delta_rate));
+    }
     f[0] = fc * nx;
     f[1] = fc * ny;
     if (obs != NULL) {
         obs->force_N = fc;
         obs->delta_m = delta;
-        /* d delta / dt = -n . (v_i - v_e) */
-        obs->delta_rate_m_s = -(nx * (vi[0] - v_r) + ny * vi[1]);
+        obs->delta_rate_m_s = delta_rate;
     }
 }
 

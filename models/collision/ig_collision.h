@@ -91,6 +91,8 @@ typedef struct {
     double gravity_m_s2;           /* 0 switches gravity off */
     /* contact sites, indexed by ig_region */
     ig_collision_site site[IG_REGION_COUNT];
+    double contact_hc_damping_s_m; /* lambda of a Hunt-Crossley-like contact k delta (1 + lambda delta');
+                                    * 0 (default): Hooke's law, the paper's eq. 7 (hypothesis tests only) */
     /* robot drive and stop (paper Sec. 3.2 eq. 10, Sec. 4.1) */
     double approach_distance_m;    /* contact at x = -0.30 m, target +0.25 m: 0.55 m */
     double drive_bandwidth_rad_s;  /* PD: k_p = m w^2, k_d = 2 zeta m w (gains scale with the mass) */

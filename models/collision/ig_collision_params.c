@@ -67,6 +67,9 @@ void ig_collision_params_default(ig_collision_params *p)
     p->site[IG_REGION_NASAL] = (ig_collision_site){3.8e4, 0.09, 0.0, 0.10};
     p->site[IG_REGION_LARYNX] = (ig_collision_site){2.2e4, 0.07, 0.0, 0.105};
     p->site[IG_REGION_CHEST] = (ig_collision_site){2.8e5, 0.36, 0.0, 0.20};
+    /* eq. 7 is Hooke's law, no contact damping [P; footnote 3 of Sec. 4.3.1:
+     * "the contact model ... satisfies Hooke's law"] */
+    p->contact_hc_damping_s_m = 0.0;
     /* robot drive and stop [P Sec. 3.2 eq. 10, 4.1]; values [A] */
     p->approach_distance_m = 0.55;                 /* contact at -0.30 m, target +0.25 m [P] */
     p->drive_bandwidth_rad_s = 2.0 * 3.14159265358979323846 * 5.0;
@@ -112,7 +115,8 @@ ig_status ig_collision_params_validate(const ig_collision_params *p)
                              p->neck_c_extension_Nms_rad, p->hip_k_Nm_rad, p->hip_c_Nms_rad,
                              p->chest_cb_compress_Ns_m, p->chest_cb_recover_Ns_m, p->chest_accel_lever_m,
                              p->gravity_m_s2, p->drive_damping_ratio, p->drive_force_max_N, p->detect_force_N,
-                             p->detect_delay_s, p->brake_decel_m_s2, p->settle_time_s, p->settle_rel};
+                             p->detect_delay_s, p->brake_decel_m_s2, p->settle_time_s, p->settle_rel,
+                             p->contact_hc_damping_s_m};
     size_t npos = sizeof pos / sizeof pos[0];
     size_t nnn = sizeof nonneg / sizeof nonneg[0];
     if (!all_finite(pos, npos) || !all_finite(nonneg, nnn)) {

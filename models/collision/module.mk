@@ -1,5 +1,6 @@
 # models/collision: the paper's 6-DOF collision model and the injury criteria (host, double).
 HOST_SRCS += models/collision/ig_collision.c models/collision/ig_collision_params.c models/collision/ig_injury.c \
+             models/collision/ig_paper_cells.c \
              models/collision/ig_collision_cli.c
 
 # bench (time per simulation); host_program is defined after the module.mk

@@ -5,7 +5,7 @@
  * Layout and lookup rules: models/safety_map/ig_safety_map.h.
  *
  * Model:
- * Park-Song-Haddadin collision model psh-6dof-1.1, params fb8132c6
+ * Park-Song-Haddadin collision model psh-6dof-1.1, params cfa49bb6
  *
  * Parameters (ig_collision_params, models/collision/ig_collision_params.c;
  * sources and assumptions in docs/model.md):
@@ -54,6 +54,7 @@
  *   site[chest].lever_m = 0.35999999999999999
  *   site[chest].normal_tilt_deg = 0
  *   site[chest].radius_sum_m = 0.20000000000000001
+ *   contact_hc_damping_s_m = 0
  *   approach_distance_m = 0.55000000000000004
  *   drive_bandwidth_rad_s = 31.415926535897931
  *   drive_damping_ratio = 1
@@ -86,7 +87,7 @@ const ig_safety_map *ig_safety_map_default(void)
     static const ig_safety_map k_safety_map = {
         .magic = 0x49474D50u,
         .format_version = 1u,
-        .model_id = "Park-Song-Haddadin collision model psh-6dof-1.1, params fb8132c6",
+        .model_id = "Park-Song-Haddadin collision model psh-6dof-1.1, params cfa49bb6",
         .mass_kg = {
             0.5f, 0.549885869f, 0.604748905f, 0.665085733f, 0.731442451f, 0.804419696f, 0.884678006f, 0.972943842f,
             1.07001615f, 1.17677343f, 1.29418218f, 1.42330492f, 1.56531048f, 1.72148407f, 1.8932395f, 2.08213115f,

@@ -106,6 +106,7 @@ ig_status ig_map_model_from_collision(ig_map_collision_ctx *ctx, const ig_collis
         (void)snprintf(name, sizeof name, "site[%s].radius_sum_m", site);
         add_param(d, cap, name, p->site[r].radius_sum_m);
     }
+    P(contact_hc_damping_s_m);
     P(approach_distance_m);
     P(drive_bandwidth_rad_s);
     P(drive_damping_ratio);

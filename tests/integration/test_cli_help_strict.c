@@ -44,6 +44,7 @@ static const binary k_binaries[] = {
     {"ig-sim reflect", "build/ig-sim reflect --help"},
     {"ig-sim urdf2c", "build/ig-sim urdf2c --help"},
     {"ig-sim limit", "build/ig-sim limit --help"},
+    {"ig-sim validate", "build/ig-sim validate --help"},
     {"ig-sim", "build/ig-sim --help"},
 };
 #define N_BINARIES (sizeof k_binaries / sizeof k_binaries[0])

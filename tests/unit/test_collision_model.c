@@ -62,18 +62,98 @@ static void test_deterministic_and_reentrant(void)
     IG_CHECK(memcmp(&a, &b, sizeof a) == 0);
 }
 
-static void test_clamped_frontal_bounds(void)
+/* The clamped case in closed form (docs/model.md, "Constrained case"), for
+ * a contact normal along the motion (the penetration is the robot's travel
+ * x from the touch). Until the stop it is linear: robot mass m on the
+ * contact spring k, driven by the PD law tracking the ramp that starts at
+ * the touch with zero error,
+ *   m x'' = k_p (v t - x) + k_d (v - x') - k x,  x(0) = 0, x'(0) = v,
+ * k_p = m w^2, k_d = 2 zeta m w, solved as x = a t + b + e^(-s t) (A cos(w_d
+ * t) + B sin(w_d t)). The stop comes at t_s = (time k x reaches the
+ * detection force) + the delay; from then on the drive is off and the
+ * brake's constant force F_b opposes the motion: m x'' = -k x - F_b, whose
+ * largest x, reached when the robot comes to rest, is
+ *   -F_b / k + sqrt((x_s + F_b / k)^2 + (v_s / w_c)^2),  w_c = sqrt(k / m).
+ * Returns k times that (the peak force). Requires the robot to still be
+ * advancing at t_s (checked by the caller through *v_stop). */
+typedef struct {
+    double a, b, sg, wd, A, B;
+} linear_phase;
+
+static double lp_x(const linear_phase *L, double t)
 {
-    /* Body fixed: a free mass into the contact spring peaks at
-     * v sqrt(k m); the drive acting until detection can only add to it
-     * (paper Table VII, constrained column, is 1.13x this). */
-    const double k = 1.0e6, m = 67.0, v = 1.0;
-    ig_injury_indices r;
-    IG_CHECK_EQ_INT(ig_collision_simulate(NULL, IG_REGION_FRONTAL, m, v, IG_CONTACT_CLAMPED, &r, NULL), IG_OK);
-    IG_CHECK_GE(r.peak_force_N, v * sqrt(k * m));
-    IG_CHECK_LE(r.peak_force_N, 1.3 * v * sqrt(k * m));
-    IG_CHECK_EQ_DBL(r.hic36, 0.0);
-    IG_CHECK_EQ_DBL(r.neck_shear_N, 0.0);
+    return L->a * t + L->b + exp(-L->sg * t) * (L->A * cos(L->wd * t) + L->B * sin(L->wd * t));
+}
+
+static double lp_v(const linear_phase *L, double t)
+{
+    double c = cos(L->wd * t), sn = sin(L->wd * t);
+    return L->a + exp(-L->sg * t) * ((-L->sg * L->A + L->wd * L->B) * c + (-L->sg * L->B - L->wd * L->A) * sn);
+}
+
+static double clamped_closed_form_peak(double m, double k, double v, const ig_collision_params *p, double *v_stop)
+{
+    const double w = p->drive_bandwidth_rad_s;
+    const double kp = m * w * w, kd = 2.0 * p->drive_damping_ratio * m * w;
+    linear_phase L;
+    L.a = kp * v / (kp + k);
+    L.b = kd * (v - L.a) / (kp + k);
+    L.sg = kd / (2.0 * m);
+    L.wd = sqrt((kp + k) / m - L.sg * L.sg);
+    L.A = -L.b;
+    L.B = (v - L.a + L.sg * L.A) / L.wd;
+    /* detection: k x(t) = detect_force_N, x rising from 0 (bisection) */
+    double lo = 0.0, hi = 2.0 * p->detect_force_N / (k * v);
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (k * lp_x(&L, mid) < p->detect_force_N) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    const double ts = 0.5 * (lo + hi) + p->detect_delay_s;
+    const double xs = lp_x(&L, ts), vs = lp_v(&L, ts);
+    *v_stop = vs;
+    const double fb = m * p->brake_decel_m_s2, wc = sqrt(k / m);
+    return k * (-fb / k + sqrt((xs + fb / k) * (xs + fb / k) + (vs / wc) * (vs / wc)));
+}
+
+static void test_clamped_frontal_closed_form(void)
+{
+    /* Body fixed, frontal bone with its normal along the motion (tilt 0),
+     * default drive and stop. Tolerance: the integrator's stated accuracy
+     * for the peak force (docs/model.md, "Integrator convergence": within
+     * 0.0005 % of a run at h/8), taken as 1e-4. */
+    ig_collision_params p;
+    ig_collision_params_default(&p);
+    p.site[IG_REGION_FRONTAL].normal_tilt_deg = 0.0;
+    const double k = p.site[IG_REGION_FRONTAL].stiffness_N_m, m = 67.0;
+    const double speeds[] = {0.5, 1.0, 2.0};
+    for (int i = 0; i < 3; i++) {
+        const double v = speeds[i];
+        double v_stop = 0.0;
+        double f = clamped_closed_form_peak(m, k, v, &p, &v_stop);
+        IG_CHECK_GT(v_stop, 0.0); /* still advancing at the stop: the brake phase is one arc */
+        ig_injury_indices r;
+        IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_FRONTAL, m, v, IG_CONTACT_CLAMPED, &r, NULL), IG_OK);
+        IG_CHECK_REL(r.peak_force_N, f, 1e-4);
+        /* and the drive only adds to the free mass's v sqrt(k m) */
+        IG_CHECK_GT(r.peak_force_N, v * sqrt(k * m));
+        IG_CHECK_EQ_DBL(r.hic36, 0.0);
+        IG_CHECK_EQ_DBL(r.neck_shear_N, 0.0);
+    }
+    /* the same closed form for the soft nasal contact, where the stop comes
+     * long before the peak (quarter period 66 ms) and the brake shapes it */
+    const double kn = p.site[IG_REGION_NASAL].stiffness_N_m;
+    for (int i = 0; i < 3; i++) {
+        double v_stop = 0.0;
+        double f = clamped_closed_form_peak(m, kn, speeds[i], &p, &v_stop);
+        IG_CHECK_GT(v_stop, 0.0);
+        ig_injury_indices r;
+        IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_NASAL, m, speeds[i], IG_CONTACT_CLAMPED, &r, NULL), IG_OK);
+        IG_CHECK_REL(r.peak_force_N, f, 1e-4);
+    }
 }
 
 static void test_clamped_without_drive_is_free_mass(void)
@@ -215,7 +295,7 @@ int main(int argc, char **argv)
     IG_RUN(test_refuses_bad_inputs_without_simulating);
     IG_RUN(test_zero_speed_gives_no_contact_load);
     IG_RUN(test_deterministic_and_reentrant);
-    IG_RUN(test_clamped_frontal_bounds);
+    IG_RUN(test_clamped_frontal_closed_form);
     IG_RUN(test_clamped_without_drive_is_free_mass);
     IG_RUN(test_free_head_reduced_mass_bounds);
     IG_RUN(test_trace_is_filled);

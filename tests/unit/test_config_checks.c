@@ -107,7 +107,7 @@ static void test_weakening_needs_an_override(void)
     refused("guard.nasal = no\n", "cell.conf:1: guard.nasal:", "override.");
     refused("contact.free = no\n", "cell.conf:1: contact.free:", "override.");
     /* stronger than the default: no override needed, and none allowed */
-    accepted("force_limit_N.nasal = 300\nmodel_uncertainty_factor = 2\nguard.frontal = yes\n");
+    accepted("force_limit_N.nasal = 300\nmodel_uncertainty_factor = 3\nguard.frontal = yes\n"); /* 3 > the default */
     accepted("force_limit_N.larynx = 337\n"); /* exactly the published value */
     refused("force_limit_N.nasal = 300\noverride.force_limit_N.nasal = because\n",
             "cell.conf:2: override.force_limit_N.nasal:", "does not weaken");
@@ -130,7 +130,9 @@ static void test_weakening_needs_an_override(void)
     IG_CHECK_STR(s.weakened[0].reason, "pain threshold study PS-4");
     IG_CHECK(strstr(s.weakened[0].reference, "340") != NULL);
     IG_CHECK_STR(s.weakened[1].key, "model_uncertainty_factor");
-    IG_CHECK(strstr(s.weakened[1].reference, "1.65") != NULL);
+    char u_default[32];
+    (void)snprintf(u_default, sizeof u_default, "default %g", IG_MODEL_UNCERTAINTY_FACTOR_DEFAULT);
+    IG_CHECK(strstr(s.weakened[1].reference, u_default) != NULL);
     /* nothing weakened: empty list */
     fresh(IG_APP_PROFILE_NATIVE);
     IG_CHECK_EQ_INT(parse("latency_s = 0.01\n"), IG_OK);
