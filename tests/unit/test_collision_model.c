@@ -180,18 +180,33 @@ static void test_clamped_without_drive_is_free_mass(void)
 
 static void test_free_head_reduced_mass_bounds(void)
 {
-    /* The free head's reduced mass at the frontal bone lies between a free
-     * rigid head (1/m + r^2/I, r = 0.12 - 0.0508 m) and one pinned at the
-     * O.C. ((I + m l^2) / 0.12^2), so the peak force is within
-     * v sqrt(k mu) of those bounds (the drive adds a little). */
-    const double m = 4.5, I = 0.024, lc = 0.0508, l = 0.12, k = 1e6, mr = 67.0, v = 1.0;
+    /* Closed-form bounds, no slack (issue 15, item 6). With the contact
+     * normal along the motion (tilt 0) the head chain's effective mass at the
+     * frontal bone lies between a free rigid head (1/m + r^2/I, r = 0.12 -
+     * 0.0508 m) and one pinned at the O.C. ((I + m l^2) / 0.12^2): adding a
+     * constraint can only raise an effective mass. Lower bound: the free head
+     * against the robot's 67 kg, v sqrt(k mu); the drive only adds (it pushes
+     * while the robot lags its reference). Upper bound: the pinned head
+     * against a robot that cannot be slowed, v sqrt(k m_pin); the
+     * critically damped drive does not drive the robot above v within the
+     * contact (its catch-up comes after ~1/w = 32 ms, the contact lasts ~5). */
+    const double m = 4.5, I = 0.024, lc = 0.0508, l = 0.12, k = 1e6;
     double m_free = 1.0 / (1.0 / m + (l - lc) * (l - lc) / I);
     double m_pin = (I + m * lc * lc) / (l * l);
-    double mu_lo = m_free * mr / (m_free + mr), mu_hi = m_pin * mr / (m_pin + mr);
-    ig_injury_indices r;
-    IG_CHECK_EQ_INT(ig_collision_simulate(NULL, IG_REGION_FRONTAL, mr, v, IG_CONTACT_FREE, &r, NULL), IG_OK);
-    IG_CHECK_GE(r.peak_force_N, 0.99 * v * sqrt(k * mu_lo));
-    IG_CHECK_LE(r.peak_force_N, 1.03 * v * sqrt(k * mu_hi));
+    ig_collision_params p;
+    ig_collision_params_default(&p);
+    p.site[IG_REGION_FRONTAL].normal_tilt_deg = 0.0;
+    const double masses[] = {4.0, 67.0}, speeds[] = {0.5, 1.0, 2.0};
+    for (int i = 0; i < 2; i++) {
+        const double mr = masses[i], mu_lo = m_free * mr / (m_free + mr);
+        for (int j = 0; j < 3; j++) {
+            const double v = speeds[j];
+            ig_injury_indices r;
+            IG_CHECK_EQ_INT(ig_collision_simulate(&p, IG_REGION_FRONTAL, mr, v, IG_CONTACT_FREE, &r, NULL), IG_OK);
+            IG_CHECK_GE(r.peak_force_N, v * sqrt(k * mu_lo));
+            IG_CHECK_LE(r.peak_force_N, v * sqrt(k * m_pin));
+        }
+    }
 }
 
 static void test_trace_is_filled(void)
