@@ -32,6 +32,9 @@ ig_status ig_plant_init(ig_plant *p, const ig_robot_desc *robot, const ig_scenar
     if (p == NULL || robot == NULL || scn == NULL) {
         return IG_E_ARG;
     }
+    if (ig_scenario_check_robot(scn, robot, NULL, NULL, 0u) != IG_OK) {
+        return IG_E_CONFIG; /* a partial start pose (ig_plant_scenario.h) */
+    }
     memset(p, 0, sizeof *p);
     p->robot = robot;
     p->scn = *scn;

@@ -385,6 +385,10 @@ int main(int argc, char **argv)
                         "test_2link, test_kr6)\n", robot_name);
         return 2;
     }
+    if (ig_scenario_check_robot(&g_scn, robot, scn_path, err, sizeof err) != IG_OK) {
+        fprintf(stderr, "ig-plant: %s\n", err);
+        return 2;
+    }
     if (profile != NULL) {
         if (strcmp(profile, "native") == 0) {
             g_scn.profile = IG_SCN_PROFILE_NATIVE;

@@ -291,6 +291,7 @@ static ig_status parse_line(parser *p, ig_scenario *s)
             r = num(p, i + 1, "start", -10.0, 10.0, &s->start_q[i]);
         }
         s->n_start = (uint8_t)n;
+        s->start_line = p->line;
     } else if (strcmp(kw, "drive") == 0) {
         if (p->ntok < 3 || (p->ntok % 2) == 0) {
             return fail(p, IG_E_FORMAT, "drive", "expected key value pairs");
@@ -479,6 +480,9 @@ ig_status ig_scenario_parse(const char *text, size_t len, const char *file_name,
                          s->faults[i].at_s, s->duration_s);
             }
         }
+        if (r == IG_OK && s->robot[0] != '\0' && ig_robot_find(s->robot) != NULL) {
+            r = ig_scenario_check_robot(s, ig_robot_find(s->robot), p->file, err, err_len);
+        }
         if (r == IG_OK && (s->expect_safe_stop || s->expect_rejected) && s->n_faults == 0u) {
             p->line = 0;
             r = fail(p, IG_E_CONFIG, "expect", "'expect safe_stop' and 'expect rejected' need at least one fault");
@@ -490,6 +494,24 @@ ig_status ig_scenario_parse(const char *text, size_t len, const char *file_name,
     free(s);
     free(pp);
     return r;
+}
+
+ig_status ig_scenario_check_robot(const ig_scenario *s, const ig_robot_desc *robot, const char *file_name, char *err,
+                                  size_t err_len)
+{
+    if ((s == NULL) || (robot == NULL)) {
+        return IG_E_ARG;
+    }
+    if ((s->n_start == 0u) || (s->n_start == robot->n_joints)) {
+        return IG_OK;
+    }
+    if ((err != NULL) && (err_len > 0u)) {
+        (void)snprintf(err, err_len, "%s:%u: field 'start': %u joint positions, robot '%s' has %u joints (give every "
+                       "joint)",
+                       (file_name != NULL) ? file_name : "<scenario>", (unsigned)s->start_line, (unsigned)s->n_start,
+                       robot->name, (unsigned)robot->n_joints);
+    }
+    return IG_E_CONFIG;
 }
 
 ig_status ig_scenario_load(const char *path, ig_scenario *out, char *err, size_t err_len)

@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "models/core/ig_status.h"
+#include "models/rbd/ig_robot.h"
 
 #define IG_SCN_MAX_JOINTS 7   /* = IG_MAX_JOINTS of models/rbd/ig_robot.h */
 #define IG_SCN_MAX_STEPS 64
@@ -92,7 +93,8 @@ typedef struct {
     ig_scn_profile profile;
     bool has_seed;
     uint64_t seed;
-    uint8_t n_start;              /* 0 = the robot's zero pose */
+    uint8_t n_start;              /* 0 = the middle of each joint's range; else every joint of the robot */
+    uint32_t start_line;          /* line of 'start' (0: none) */
     double start_q[IG_SCN_MAX_JOINTS];
     /* drive model (every joint) */
     double drive_lag_s;           /* first-order lag time constant, >= 0 */
@@ -125,6 +127,14 @@ void ig_scenario_defaults(ig_scenario *s);
  * bytes (NUL, binary): never reads outside text[0..len). */
 ig_status ig_scenario_parse(const char *text, size_t len, const char *file_name, ig_scenario *out, char *err,
                             size_t err_len);
+
+/* A `start` must give every joint of the robot (a partial pose would leave
+ * the rest at a default the author did not choose). ig_scenario_parse checks
+ * it when the scenario names its robot; this checks it against the robot
+ * the run uses (e.g. --robot). IG_OK, or IG_E_CONFIG with
+ * "FILE:LINE: field 'start': ..." in err. */
+ig_status ig_scenario_check_robot(const ig_scenario *s, const ig_robot_desc *robot, const char *file_name, char *err,
+                                  size_t err_len);
 
 /* Reads a file (at most IG_SCN_MAX_BYTES) and parses it; IG_E_IO if it
  * cannot be read (err says why). */

@@ -612,6 +612,16 @@ static ig_status parse_inertial(ctx *c, uint32_t ie, body *out)
     body b;
     b.m = mass;
     const double t[9] = {v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]};
+    /* A massless link has no inertia: mass 0 with a non-zero tensor is a typo
+     * that makes inertia appear from nowhere (checked first: the clearer
+     * message). */
+    if ((mass == 0.0) && ((v[0] != 0.0) || (v[1] != 0.0) || (v[2] != 0.0) || (v[3] != 0.0) || (v[4] != 0.0) ||
+                          (v[5] != 0.0))) {
+        return uerr(c, IG_E_FORMAT, ine,
+                    "inertia tensor is not consistent with the mass: mass 0 kg but a non-zero inertia (trace %g kg "
+                    "m^2); a massless link has all six entries 0",
+                    v[0] + v[3] + v[5]);
+    }
     /* Physical: the second moment S = tr(I)/2 E - I = sum m r r^T must be
      * positive semi-definite (implies I >= 0 and the triangle inequality);
      * the tolerance is ig_rbd_model_init's, so what passes here passes there. */
@@ -628,6 +638,18 @@ static ig_status parse_inertial(ctx *c, uint32_t ie, body *out)
                     "inertia tensor is not physical (its principal moments break the triangle inequality or are "
                     "negative; smallest eigenvalue of tr(I)/2 - I is %g kg m^2)",
                     ev[0]);
+    }
+    /* Consistent with the mass: the largest principal moment I = m k^2 must
+     * not need a radius of gyration k beyond IG_URDF_GYRATION_MAX_M (the same
+     * 10 m bound as a monitored point's offset: no arm link is that big). */
+    double moments[3];
+    sym3_eigenvalues(t, moments); /* ascending */
+    const double i_big = moments[2];
+    if ((mass > 0.0) && (i_big > mass * IG_URDF_GYRATION_MAX_M * IG_URDF_GYRATION_MAX_M)) {
+        return uerr(c, IG_E_FORMAT, ine,
+                    "inertia tensor is not consistent with the mass: a principal moment of %g kg m^2 for %g kg needs "
+                    "a radius of gyration of %g m (at most %g m)",
+                    i_big, mass, sqrt(i_big / mass), IG_URDF_GYRATION_MAX_M);
     }
     double r[9];
     ig_rbd_rpy_to_rot_d(rpy, r);

@@ -27,7 +27,10 @@
  * (branches, including a gripper's finger joints beyond the tip: make them
  * fixed in the URDF), a moving joint's child link without <inertial>, unknown
  * joint types (floating and planar too), mimic joints, lower >= upper,
- * velocity <= 0, a zero axis, non-physical inertia tensors, more than
+ * velocity <= 0, a zero axis, non-physical inertia tensors (not positive
+ * semi-definite, triangle inequality broken) and inertia inconsistent with
+ * the mass (mass 0 with any non-zero entry, a radius of gyration beyond
+ * IG_URDF_GYRATION_MAX_M), more than
  * IG_MAX_JOINTS moving joints on the chain, names longer than
  * IG_URDF_NAME_CAP - 1 characters, and a result that ig_rbd_model_init_d
  * refuses or whose mass matrix is not positive definite at the middle of the
@@ -90,6 +93,10 @@
  * with no source: the largest radius of the shipped arms' points (the Panda
  * hand, 0.10 m); a larger radius is the conservative side. */
 #define IG_URDF_DEFAULT_RADIUS_M 0.10
+/* Largest radius of gyration sqrt(I/m) a link's principal moment may need
+ * (m): an inertia beyond it is inconsistent with the link's mass (mass 0
+ * with any non-zero inertia entry is refused as well). */
+#define IG_URDF_GYRATION_MAX_M 10.0
 
 /* Why a file was refused: formatted by ig_urdf_error_format as
  * "FILE:LINE: <ELEMENT>: MESSAGE" (line 0 when no line applies, e.g. an

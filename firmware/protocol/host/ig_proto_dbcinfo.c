@@ -60,13 +60,8 @@ int main(int argc, char **argv)
     pair(&first, IG_MONITOR_STOP_CAT1, "cat1");
     printf("],\n\"LimitingRegion\": [");
     first = 1;
-    static const struct {
-        ig_region r;
-        const char *name;
-    } regions[] = {{IG_REGION_FRONTAL, "frontal"}, {IG_REGION_NASAL, "nasal"}, {IG_REGION_LARYNX, "larynx"},
-                   {IG_REGION_CHEST, "chest"}};
-    for (unsigned r = 0; r < sizeof regions / sizeof regions[0]; r++) {
-        pair(&first, (unsigned)regions[r].r, regions[r].name);
+    for (unsigned r = 0; r < (unsigned)IG_REGION_COUNT; r++) { /* the one vocabulary, models/core/ig_body.h */
+        pair(&first, r, ig_region_name((int32_t)r));
     }
     pair(&first, 15u, "none"); /* the 4-bit field's "none" (ig_native.h) */
     printf("],\n\"LimitingPoint\": [");
