@@ -28,7 +28,8 @@
  * window, SIGCONT after). bus_off sends SocketCAN bus-off error frames
  * (CAN_ERR_BUSOFF) on the interface during the window.
  * --end-after-stop-ms N ends the run N ms (simulated) after the safe stop
- * was seen and the last fault window is over (shorter HIL runs).
+ * and the stop output were both seen and the last fault window is over
+ * (shorter HIL runs).
  * --trace FILE writes one CSV line per cycle (t, requested and actual
  * flange speed, allowed speed and reflected mass of point 0 from the
  * monitor's diagnostics, predicted nasal/larynx/chest force, alpha,
@@ -608,8 +609,12 @@ int main(int argc, char **argv)
                     fflush(stdout);
                 }
             }
-            if (end_after_stop_ms >= 0 && t_stop_state >= 0.0 && t_s >= last_fault_end_s &&
-                t_s >= g_plant.first_fault_s + t_stop_state + 1e-3 * (double)end_after_stop_ms) {
+            /* the end: N ms after both the state change and the stop output
+             * (a category-1 stop asserts the output up to 500 ms later; the
+             * fault check needs to see it) */
+            if (end_after_stop_ms >= 0 && t_stop_state >= 0.0 && watch.output_ms >= 0.0 && t_s >= last_fault_end_s &&
+                t_s >= g_plant.first_fault_s + fmax(t_stop_state, 1e-3 * watch.output_ms) +
+                           1e-3 * (double)end_after_stop_ms) {
                 break;
             }
             if (end_after_stop_ms >= 0 && g_scn.expect_rejected && last_fault_end_s >= 0.0 &&

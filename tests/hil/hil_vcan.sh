@@ -23,8 +23,35 @@
 # there (latched). Every run is bounded (timeout).
 cd "$(dirname "$0")/../.."
 if [ "${1:-}" != "--inner" ]; then
-    WITH_VCAN_MEM=${WITH_VCAN_MEM:-512M} WITH_VCAN_TIMEOUT=${WITH_VCAN_TIMEOUT:-900} \
+    export WITH_VCAN_MEM=${WITH_VCAN_MEM:-512M} WITH_VCAN_TIMEOUT=${WITH_VCAN_TIMEOUT:-900}
+    # in qemu each pacing gets its own boot: the real-time one with the
+    # guest at a higher priority (nice -10 relative, root only), which a
+    # real-time rig gives its controller; the bus-synchronous one at the
+    # caller's. Elsewhere one run. The summary line is the sum.
+    if [ -n "${HIL_PACE:-}" ] || [ "$(tests/hil/with_vcan.sh --which)" != qemu ]; then
         exec tests/hil/with_vcan.sh tests/hil/hil_vcan.sh --inner
+    fi
+    tp=0
+    tf=0
+    for p in sync rt; do
+        nice_arg=""
+        [ "$p" = rt ] && [ "$(id -u)" = 0 ] && nice_arg=-10
+        out=$(mktemp)
+        HIL_PACE=$p WITH_VCAN_NICE=$nice_arg tests/hil/with_vcan.sh tests/hil/hil_vcan.sh --inner | tee "$out"
+        line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$out" | tail -n 1)
+        rm -f "$out"
+        if [ -z "$line" ]; then
+            echo "FAIL hil ($p): the guest run ended without a summary line"
+            tf=$((tf + 1))
+            continue
+        fi
+        set -- $line
+        tp=$((tp + $1))
+        tf=$((tf + $3))
+    done
+    echo "$tp passed, $tf failed"
+    [ "$tf" -eq 0 ]
+    exit
 fi
 set -u
 ENV_NAME="${WITH_VCAN_ENV:-?}"
@@ -66,8 +93,15 @@ set_pace() {
 }
 # at_rate FILE: the scenario at $RATE (its bounds count cycles, ig_plant_faultwatch.h)
 at_rate() {
-    local out="$W/rate$RATE.$(basename "$1")"
-    { echo "rate_hz $RATE"; sed '/^rate_hz/d' "$1"; } >"$out"
+    # (a fault's delay_ms scales too: the delay that makes frames stale at
+    # 1 kHz, 30 ms = 30 periods, is 30 periods at the rate)
+    # (a human file named relative to the scenario stays the same file)
+    local out="$W/rate$RATE.$(basename "$1")" dir
+    dir=$(cd "$(dirname "$1")" && pwd)
+    { echo "rate_hz $RATE"; sed '/^rate_hz/d' "$1" |
+        awk -v k="$((1000 / RATE))" -v d="$dir" '{ for (i = 1; i < NF; i++) if ($i == "delay_ms") $(i + 1) = $(i + 1) * k
+            if ($1 == "human" && NF == 2 && $2 != "default" && $2 != "none" && substr($2, 1, 1) != "/") $2 = d "/" $2
+            print }'; } >"$out"
     echo "$out"
 }
 # SCHED_BATCH: a woken process does not preempt the running one, so a cycle's
@@ -116,6 +150,8 @@ run_pair() {
 }
 field() { sed -n "s/.* $2=\([^ ]*\).*/\1/p" "$W/$1.out" | head -1; }
 
+# how many clamped commands ig-hil-check checked against the full model
+checked() { sed -n 's/^hil-check: [0-9]* clamped commands, \([0-9]*\) checked.*/\1/p' "$1" | head -1 | grep . || echo 0; }
 check_line() { sed -n 's/^ig-plant: fault check //p' "$W/$1.out" | head -1; }
 
 # 1. every fault scenario of the plant: the monitor working when the fault
@@ -201,7 +237,9 @@ sec_demo() {
     else
         bad "demo_face over vcan ($pace): contact ${c:-?} (the arm must reach the face), $(grep -o 'within_tolerance=[0-9]' "$W/$n.out")"
     fi
-    if build/hil/ig-hil-check --robot panda --rate "$RATE" "$W/$n.log" >"$W/$n.chk"; then
+    # the check must have checked commands: at least one per cycle of 1 s
+    if build/hil/ig-hil-check --robot panda --rate "$RATE" "$W/$n.log" >"$W/$n.chk" &&
+        [ "$(checked "$W/$n.chk")" -ge "$RATE" ]; then
         ok "limit check (demo log, $pace): $(sed -n 's/^hil-check: //p' "$W/$n.chk" | head -1)"
     else
         bad "limit check (demo log, $pace)"
@@ -284,7 +322,11 @@ sec_long() {
     else
         bad "$secs s at $RATE Hz ($pace): ${1:-?} of ${2:-?} state frames unanswered, $(field "$n" cycles) of $want cycles, $(field "$n" timeouts) timeouts"
     fi
-    if [ $chk -eq 0 ]; then ok "limit check ($secs s log, $pace)"; else bad "limit check ($secs s log, $pace)"; fi
+    if [ $chk -eq 0 ] && [ "$(checked "$W/$n.chk")" -ge $((want / 2)) ]; then
+        ok "limit check ($secs s log, $pace): $(checked "$W/$n.chk") commands checked"
+    else
+        bad "limit check ($secs s log, $pace): exit $chk, $(checked "$W/$n.chk") commands checked (at least $((want / 2)) needed)"
+    fi
     if [ "$pace" = rt ]; then
         # real time: the monitor's own timer overruns (its last status line) must stay rare
         local ov lim=$((want / 1000))

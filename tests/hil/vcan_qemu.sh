@@ -179,7 +179,12 @@ chmod +x "$work/inner.sh"
 # ---- boot ------------------------------------------------------------------
 # TCG with one host thread per vCPU; no KVM is assumed. The console is the
 # first serial port, written to a file (and followed when streaming).
-timeout --kill-after=10 "$tmo" "$qemu" -machine pc -accel tcg,thread=multi -cpu max \
+prio=()
+if [ -n "${WITH_VCAN_NICE:-}" ]; then
+    prio=(nice -n "$WITH_VCAN_NICE")
+    echo "$me: guest at niceness $(( $(nice) + WITH_VCAN_NICE )) (WITH_VCAN_NICE=$WITH_VCAN_NICE)" >&2
+fi
+timeout --kill-after=10 "$tmo" "${prio[@]}" "$qemu" -machine pc -accel tcg,thread=multi -cpu max \
     -smp "$smp" -m "$mem" -nodefaults -no-user-config -display none -no-reboot \
     -kernel "$kernel" -initrd "$work/initrd.cpio" \
     -append "console=ttyS0 quiet loglevel=3 panic=-1 mitigations=off rdinit=/init" \

@@ -24,6 +24,7 @@
 #   WITH_VCAN_TIMEOUT=SECONDS      limit for the whole run (default 1800)
 #   WITH_VCAN_MEM=256M             UML/qemu guest memory (qemu default 512M)
 #   WITH_VCAN_SMP=1                qemu guest vCPUs
+#   WITH_VCAN_NICE=N               qemu: run the guest at niceness +N relative (root for N < 0)
 #   WITH_VCAN_VERBOSE=1            print the UML console log as well
 #   WITH_VCAN_STREAM=1             UML: show CMD's stdout while it runs (through
 #                                  the UML console, which the host reads at once;
@@ -33,7 +34,7 @@ set -u
 
 me="with_vcan.sh"
 if [ $# -lt 1 ]; then
-    echo "$me: usage: with_vcan.sh CMD [ARGS...]" >&2
+    echo "$me: usage: with_vcan.sh CMD [ARGS...] | with_vcan.sh --which" >&2
     exit 2
 fi
 mode="${WITH_VCAN_MODE:-auto}"
@@ -46,6 +47,20 @@ case "$mode" in auto | host | qemu | uml) ;; *)
     exit 2
     ;;
 esac
+
+# --which: print the path a run would take (host, qemu or uml) and exit
+if [ "$1" = --which ]; then
+    if [ "$mode" != auto ]; then echo "$mode"; exit 0; fi
+    if ip -details link show dev vcan0 2>/dev/null | grep -q vcan || { [ -d /sys/module/vcan ] || modprobe -n vcan 2>/dev/null; }; then
+        echo host
+    elif command -v qemu-system-x86_64 >/dev/null 2>&1 && ls /lib/modules/*/kernel/drivers/net/can/vcan.ko* >/dev/null 2>&1 &&
+        ls /boot/vmlinuz-* >/dev/null 2>&1; then
+        echo qemu
+    else
+        echo uml
+    fi
+    exit 0
+fi
 
 # ---- 1/2: the machine's own vcan ------------------------------------------
 host_vcan_up() {
