@@ -26,10 +26,11 @@
 #include "models/collision/ig_collision.h"
 
 /* The paper's worst crash-test/simulation force spread: Table V, 0.2 m/s,
- * F_chest Exp./Sim. = 0.22 / 0.15 = 1.467 (the largest Exp./Sim. of the
+ * F_chest Exp./Sim. = 0.22 / 0.15 = 1.4667 (the largest Exp./Sim. of the
  * force columns of Tables III and V; docs/model.md, "Model uncertainty
- * factor", term 1). Kept as the quotient of the printed values. */
-#define IG_PAPER_SPREAD (0.22 / 0.15)
+ * factor", term 1), rounded up to the 1.467 of issue 13's condition (the
+ * safe side: a larger spread asks more of the factor). */
+#define IG_PAPER_SPREAD 1.467
 
 /* Stated accuracy of the model against the paper's simulation
  * (docs/model.md, "Stated accuracy"): +-10 % of the paper's value, plus
