@@ -30,29 +30,63 @@ typedef struct {
     const char *help_cmd;
 } binary;
 
-static const binary k_binaries[] = {
+/* ig-sim's subcommands are read from `ig-sim --help` (so a new one is
+ * covered without editing this list); the others are fixed. */
+static const binary k_fixed[] = {
     {"impactguard", "build/impactguard --help"},
     {"ig-plant", "build/ig-plant --help"},
     {"ig-demo", "build/ig-demo --help"},
     {"ig-audit design", "build/ig-audit design --help"},
     {"ig-audit log", "build/ig-audit log --help"},
     {"ig-audit", "build/ig-audit --help"},
-    {"ig-sim collide", "build/ig-sim collide --help"},
-    {"ig-sim table", "build/ig-sim table --help"},
-    {"ig-sim iso", "build/ig-sim iso --help"},
-    {"ig-sim map", "build/ig-sim map --help"},
-    {"ig-sim reflect", "build/ig-sim reflect --help"},
-    {"ig-sim urdf2c", "build/ig-sim urdf2c --help"},
-    {"ig-sim limit", "build/ig-sim limit --help"},
-    {"ig-sim validate", "build/ig-sim validate --help"},
-    {"ig-sim", "build/ig-sim --help"},
+    {"ig-mapgen", "build/ig-mapgen --help"},
+    {"ig-proto-busload", "build/ig-proto-busload --help"},
+    {"ig-proto-encode", "build/ig-proto-encode --help"},
+    {"ig-proto-dbcinfo", "build/ig-proto-dbcinfo --help"},
 };
-#define N_BINARIES (sizeof k_binaries / sizeof k_binaries[0])
+#define MAX_BINARIES 32u
+static binary k_binaries[MAX_BINARIES];
+static char g_names[MAX_BINARIES][2][64];
+static size_t N_BINARIES;
 
-static char g_help[N_BINARIES][32768];
+static int run(const char *cmd);
+
+/* the fixed binaries, then "ig-sim SUB" for each subcommand ig-sim lists,
+ * then "ig-sim" itself (longest names first for binary_of) */
+static void list_binaries(void)
+{
+    N_BINARIES = 0u;
+    for (size_t i = 0; i < sizeof k_fixed / sizeof k_fixed[0]; i++) {
+        k_binaries[N_BINARIES++] = k_fixed[i];
+    }
+    IG_CHECK_EQ_INT(run("build/ig-sim --help"), 0);
+    const char *p = strstr(g_out, "commands:");
+    IG_CHECK(p != NULL);
+    unsigned subs = 0u;
+    while ((p != NULL) && ((p = strchr(p, '\n')) != NULL) && (N_BINARIES + 1u < MAX_BINARIES)) {
+        p++;
+        char name[32];
+        if ((p[0] != ' ') || (sscanf(p, " %31[a-z0-9_-]", name) != 1)) {
+            continue;
+        }
+        snprintf(g_names[N_BINARIES][0], sizeof g_names[0][0], "ig-sim %s", name);
+        snprintf(g_names[N_BINARIES][1], sizeof g_names[0][1], "build/ig-sim %s --help", name);
+        k_binaries[N_BINARIES].doc_name = g_names[N_BINARIES][0];
+        k_binaries[N_BINARIES].help_cmd = g_names[N_BINARIES][1];
+        N_BINARIES++;
+        subs++;
+    }
+    IG_CHECK_GE(subs, 7u); /* collide, table, iso, map, reflect, urdf2c, limit, ... */
+    k_binaries[N_BINARIES].doc_name = "ig-sim";
+    k_binaries[N_BINARIES].help_cmd = "build/ig-sim --help";
+    N_BINARIES++;
+}
+
+static char g_help[MAX_BINARIES][32768];
 
 static void test_every_help_exits_0(void)
 {
+    list_binaries();
     for (size_t b = 0; b < N_BINARIES; b++) {
         const int rc = run(k_binaries[b].help_cmd);
         IG_CHECK_MSG(rc == 0, k_binaries[b].help_cmd);

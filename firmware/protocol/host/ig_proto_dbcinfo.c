@@ -29,7 +29,10 @@ static void pair(int *first, unsigned v, const char *name)
 
 int main(int argc, char **argv)
 {
-    (void)argv;
+    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+        printf("usage: ig-proto-dbcinfo (no arguments): the value tables and cycle times of the DBC, as JSON\n");
+        return 0;
+    }
     if (argc != 1) {
         fprintf(stderr, "usage: ig-proto-dbcinfo (no arguments)\n");
         return 2;

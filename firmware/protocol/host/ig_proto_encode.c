@@ -465,6 +465,10 @@ static void gen_cia402(unsigned n)
 
 int main(int argc, char **argv)
 {
+    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+        printf("usage: ig-proto-encode LOG EXPECT [N 1..1000]\n");
+        return 0;
+    }
     if (argc < 3 || argc > 4) {
         fprintf(stderr, "usage: ig-proto-encode LOG EXPECT [N 1..1000]\n");
         return 2;
