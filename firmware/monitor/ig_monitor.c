@@ -105,7 +105,10 @@ typedef struct {
     bool all_meas_ok;
     bool all_meas_lost;   /* every joint stale */
     bool cmd_ok;
+    bool meas_stale_any;          /* some joint's measured data older than stale_cycles */
+    bool cmd_stale_any;           /* some joint's command older than stale_cycles */
     ig_monitor_fault first_kind; /* first fault kind seen this cycle */
+    ig_monitor_fault first_meas_kind; /* first measured-data fault kind seen this cycle */
     float q[IG_MAX_JOINTS];       /* used this cycle */
     float dq[IG_MAX_JOINTS];
     float dq_cmd[IG_MAX_JOINTS];  /* validated command (zeros where rejected) */
@@ -115,6 +118,10 @@ static void note_kind(validated_inputs *v, ig_monitor_fault k)
 {
     if (v->first_kind == IG_MONITOR_FAULT_NONE) {
         v->first_kind = k;
+    }
+    if ((k != IG_MONITOR_FAULT_CMD_INVALID) && (k != IG_MONITOR_FAULT_CMD_STALE) &&
+        (v->first_meas_kind == IG_MONITOR_FAULT_NONE)) {
+        v->first_meas_kind = k;
     }
 }
 
@@ -131,7 +138,10 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
     v->all_meas_ok = true;
     v->all_meas_lost = true;
     v->cmd_ok = true;
+    v->meas_stale_any = false;
+    v->cmd_stale_any = false;
     v->first_kind = IG_MONITOR_FAULT_NONE;
+    v->first_meas_kind = IG_MONITOR_FAULT_NONE;
     for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
         v->meas_ok[j] = false;
         v->q[j] = 0.0f;
@@ -145,6 +155,7 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
         bool ok = true;
         if (age > stale_cycles) {
             ok = false;
+            v->meas_stale_any = true;
             s->counters.meas_stale++;
             note_kind(v, IG_MONITOR_FAULT_MEAS_STALE);
         } else {
@@ -223,6 +234,7 @@ static void validate(ig_monitor_state *s, const ig_monitor_inputs *in, validated
         float c = in->dq_cmd_rad_s[j];
         if (in->cmd_age_cycles[j] > stale_cycles) {
             v->cmd_ok = false;
+            v->cmd_stale_any = true;
             s->counters.cmd_stale++;
             note_kind(v, IG_MONITOR_FAULT_CMD_STALE);
         } else if (!ig_mon_finite(c)) {
@@ -329,6 +341,117 @@ static void enter_safe_stop(ig_monitor_state *s, ig_monitor_fault f, uint8_t *n)
         s->stop_dir[j] = s->dq_out_last[j];
     }
     log_transition(s, IG_MONITOR_SAFE_STOP, n);
+}
+
+static bool is_meas_kind(ig_monitor_fault f)
+{
+    return (f >= IG_MONITOR_FAULT_MEAS_NONFINITE) && (f <= IG_MONITOR_FAULT_MEAS_STALE);
+}
+
+/* RUN: the category-1 and category-0 rules of persistent faults.
+ * Overspeed means the drives did not follow the clamp. A category-1 stop
+ * relies on them following the stop ramp, so it is chosen only when the
+ * measured speed is already falling at least at the ramp's rate over the
+ * overspeed run (v_now <= v_start (1 - run / stop_ramp_cycles)): the drives
+ * are following a lower command, just not fast enough (e.g. the allowed
+ * speed dropped on entering a zone). Otherwise they have shown they do not
+ * follow: stop output at once. Persistent rejected measured data: the stop
+ * could not be supervised (standstill cannot be confirmed), category 0. */
+static void supervise_run(ig_monitor_state *s, uint8_t *n_tr, bool cmd_second_sender, float v_fastest)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    const uint32_t ifc = (uint32_t)cfg->input_fault_cycles;
+    if (s->meas_fault_run > ifc) {
+        enter_fault_cat0(s, s->meas_fault_kind, n_tr);
+    } else if (cmd_second_sender) {
+        enter_safe_stop(s, IG_MONITOR_FAULT_CMD_SECOND_SENDER, n_tr);
+    } else if (s->input_fault_run > ifc) {
+        if (is_meas_kind(s->input_fault_kind)) {
+            enter_fault_cat0(s, s->input_fault_kind, n_tr);
+        } else {
+            enter_safe_stop(s, s->input_fault_kind, n_tr);
+        }
+    } else if (s->overspeed_run > (uint32_t)cfg->overspeed_cycles) {
+        const float need = 1.0f - ((float)s->overspeed_run / (float)cfg->stop_ramp_cycles);
+        const bool falling = v_fastest <= (s->overspeed_v_start * ig_mon_max(need, 0.0f));
+        if (falling) {
+            enter_safe_stop(s, IG_MONITOR_FAULT_OVERSPEED, n_tr);
+        } else {
+            enter_fault_cat0(s, IG_MONITOR_FAULT_OVERSPEED, n_tr);
+        }
+    } else {
+        /* keep running */
+    }
+}
+
+/* The envelope's start speeds, in the cycle the category-1 stop began. */
+static void begin_envelope(ig_monitor_state *s, const float dq[IG_MAX_JOINTS], const ig_monitor_point_eval *ev,
+                           float alpha)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
+        s->env_v0_joint[j] = ig_mon_max(ig_mon_abs(dq[j]), ig_mon_abs(s->stop_dir[j]));
+    }
+    for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
+        s->env_v0_point[p] = 0.0f;
+        if (p < (uint32_t)cfg->robot->n_points) {
+            s->env_v0_point[p] = ig_mon_max(ev[p].speed_meas_m_s, alpha * ev[p].speed_cmd_m_s);
+        }
+    }
+}
+
+/* SS1-r: every joint and monitored point under the envelope of stop cycle
+ * s->stop_cycles (ig_monitor.h, IG_MONITOR_STOP_ENVELOPE_TOL_REL). */
+static bool within_envelope(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS], const ig_monitor_point_eval *ev)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    /* lag: the command's transport and the drive's reaction, rounded up */
+    float lag = 1.0f;
+    const float lat_cycles = cfg->latency_s / cfg->cycle_s;
+    for (uint32_t k = 0u; (k < 1000u) && ((float)k < lat_cycles); k++) {
+        lag = (float)k + 2.0f;
+    }
+    const float k_rel = ((float)s->stop_cycles - lag) / (float)cfg->stop_ramp_cycles;
+    const float frac = ig_mon_min(ig_mon_max(1.0f - k_rel, 0.0f), 1.0f) * (1.0f + IG_MONITOR_STOP_ENVELOPE_TOL_REL);
+    bool ok = true;
+    for (uint32_t j = 0u; j < (uint32_t)cfg->robot->n_joints; j++) {
+        if (ig_mon_abs(dq[j]) > ((s->env_v0_joint[j] * frac) + cfg->standstill_rad_s)) {
+            ok = false;
+        }
+    }
+    for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
+        if ((((cfg->point_mask >> p) & 1u) != 0u) &&
+            (ev[p].speed_meas_m_s > ((s->env_v0_point[p] * frac) + cfg->overspeed_tol_m_s))) {
+            ok = false;
+        }
+    }
+    return ok;
+}
+
+static ig_monitor_startup_reason startup_reason_of(const validated_inputs *v)
+{
+    ig_monitor_startup_reason r = IG_MONITOR_WAIT_VALID_CYCLES;
+    if (v->meas_stale_any) {
+        r = IG_MONITOR_WAIT_JOINT_STATE;
+    } else if (!v->all_meas_ok) {
+        r = IG_MONITOR_WAIT_MEAS_INVALID;
+    } else if (v->cmd_stale_any) {
+        r = IG_MONITOR_WAIT_COMMAND;
+    } else if (!v->cmd_ok) {
+        r = IG_MONITOR_WAIT_CMD_INVALID;
+    } else {
+        r = IG_MONITOR_WAIT_VALID_CYCLES;
+    }
+    return r;
+}
+
+void ig_monitor_note_restart(ig_monitor_state *s)
+{
+    if ((s != NULL) && s->initialised) {
+        uint8_t n = 0u;
+        s->counters.integrity_events++;
+        enter_fault_cat0(s, IG_MONITOR_FAULT_RESTART, &n);
+    }
 }
 
 /* A point the robot does not have: every field zero, no limiting region. */
@@ -465,11 +588,15 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
 
     /* 5. supervise */
     bool overspeed = false;
+    float v_fastest = 0.0f;
     for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
         const ig_monitor_point_eval *e = &ev[p];
         float target = ig_mon_max(e->v_allowed_m_s - e->allowance_m_s, 0.0f);
-        if ((((cfg->point_mask >> p) & 1u) != 0u) && (e->speed_meas_m_s > (target + cfg->overspeed_tol_m_s))) {
-            overspeed = true;
+        if (((cfg->point_mask >> p) & 1u) != 0u) {
+            v_fastest = ig_mon_max(v_fastest, e->speed_meas_m_s);
+            if (e->speed_meas_m_s > (target + cfg->overspeed_tol_m_s)) {
+                overspeed = true;
+            }
         }
     }
     if (inputs_valid) {
@@ -483,11 +610,37 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
         s->input_fault_run++;
         s->valid_run = 0u;
     }
+    if (v.all_meas_ok) {
+        s->meas_fault_run = 0u;
+    } else {
+        if (s->meas_fault_run == 0u) {
+            s->meas_fault_kind = v.first_meas_kind;
+        }
+        s->meas_fault_run++;
+    }
     if (overspeed && v.all_meas_ok) {
+        if (s->overspeed_run == 0u) {
+            s->overspeed_v_start = v_fastest;
+        }
         s->overspeed_run++;
         s->counters.overspeed_cycles++;
     } else {
         s->overspeed_run = 0u;
+    }
+    /* integrity events latch whatever the state (START_UP included) */
+    ig_monitor_fault integrity = IG_MONITOR_FAULT_NONE;
+    if (inp->cycle_break) {
+        integrity = IG_MONITOR_FAULT_CYCLE_BREAK;
+    } else if (inp->foreign_tx) {
+        integrity = IG_MONITOR_FAULT_FOREIGN_TX;
+    } else if (inp->meas_second_sender) {
+        integrity = IG_MONITOR_FAULT_MEAS_SECOND_SENDER;
+    } else {
+        /* none of category 0 */
+    }
+    const bool any_integrity = (integrity != IG_MONITOR_FAULT_NONE) || inp->cmd_second_sender;
+    if (any_integrity) {
+        s->counters.integrity_events++;
     }
 
     bool running = (s->state == IG_MONITOR_RUN) || (s->state == IG_MONITOR_SAFE_STOP);
@@ -496,6 +649,10 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
         if (s->state != IG_MONITOR_FAULT) {
             enter_fault_cat0(s, IG_MONITOR_FAULT_MODEL, &n_tr);
         }
+    } else if (integrity != IG_MONITOR_FAULT_NONE) {
+        if (s->state != IG_MONITOR_FAULT) {
+            enter_fault_cat0(s, integrity, &n_tr);
+        }
     } else if (running && v.all_meas_lost) {
         enter_fault_cat0(s, IG_MONITOR_FAULT_DATA_LOSS, &n_tr);
     } else if (running && (inp->external_fault != IG_MONITOR_FAULT_NONE)) {
@@ -503,27 +660,25 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
          * controlled stop would rely on it */
         enter_fault_cat0(s, inp->external_fault, &n_tr);
     } else if (s->state == IG_MONITOR_RUN) {
-        /* category 1 */
-        if (s->input_fault_run > (uint32_t)cfg->input_fault_cycles) {
-            enter_safe_stop(s, s->input_fault_kind, &n_tr);
-        } else if (s->overspeed_run > (uint32_t)cfg->overspeed_cycles) {
-            enter_safe_stop(s, IG_MONITOR_FAULT_OVERSPEED, &n_tr);
-        } else {
-            /* keep running */
-        }
+        supervise_run(s, &n_tr, inp->cmd_second_sender, v_fastest);
     } else if (s->state == IG_MONITOR_START_UP) {
-        if (s->valid_run >= (uint32_t)cfg->startup_cycles) {
+        if (inp->cmd_second_sender) {
+            /* the stop output is asserted already: latch it */
+            enter_fault_cat0(s, IG_MONITOR_FAULT_CMD_SECOND_SENDER, &n_tr);
+        } else if (s->valid_run >= (uint32_t)cfg->startup_cycles) {
             s->fault = IG_MONITOR_FAULT_NONE;
             s->stop_category = IG_MONITOR_STOP_NONE;
             s->stop_output = false;
             s->stop_by_timeout = false;
             log_transition(s, IG_MONITOR_RUN, &n_tr);
+        } else {
+            /* waiting: outputs.startup_reason says for what */
         }
     } else if (s->state == IG_MONITOR_FAULT) {
         if (inp->fault_reset_request) {
             /* every runtime fault is resettable; configuration faults never
              * get here (the state is not initialised) */
-            if (inputs_valid && standstill_meas && standstill_cmd) {
+            if (inputs_valid && standstill_meas && standstill_cmd && !any_integrity) {
                 ig_assert_reset();
                 s->fault = IG_MONITOR_FAULT_NONE;
                 s->stop_category = IG_MONITOR_STOP_NONE;
@@ -532,13 +687,21 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
                 s->valid_run = 0u;
                 s->overspeed_run = 0u;
                 s->input_fault_run = 0u;
+                s->meas_fault_run = 0u;
                 log_transition(s, IG_MONITOR_START_UP, &n_tr);
             } else {
                 s->counters.reset_refused++;
             }
         }
+    } else if (s->meas_fault_run > (uint32_t)cfg->input_fault_cycles) {
+        /* SAFE_STOP on rejected measured data: the stop can no longer be
+         * supervised, so category 0 */
+        enter_fault_cat0(s, s->meas_fault_kind, &n_tr);
     } else {
         /* SAFE_STOP: handled below */
+    }
+    if ((s->state == IG_MONITOR_SAFE_STOP) && !was_stopping) {
+        begin_envelope(s, v.dq, ev, alpha);
     }
 
     /* the applied command */
@@ -553,7 +716,11 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     if ((s->state == IG_MONITOR_SAFE_STOP) && was_stopping) {
         s->stop_cycles++;
         bool out_zero = joints_at_standstill(s, out->dq_out_rad_s);
-        if (standstill_meas && out_zero) {
+        if (v.all_meas_ok && !within_envelope(s, v.dq, ev)) {
+            /* SS1-r: the drives are not following the stop */
+            s->counters.envelope_violations++;
+            enter_fault_cat0(s, IG_MONITOR_FAULT_STOP_ENVELOPE, &n_tr);
+        } else if (standstill_meas && out_zero) {
             s->stop_output = true;
             log_transition(s, IG_MONITOR_FAULT, &n_tr);
         } else if (s->stop_cycles >= (uint32_t)cfg->stop_timeout_cycles) {
@@ -564,7 +731,6 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
             /* ramping */
         }
     }
-
     /* an assertion anywhere in this step: category 0 now */
     if (ig_assert_failed() && (s->fault != IG_MONITOR_FAULT_INTERNAL)) {
         /* the latched code names the internal error even if another fault
@@ -629,6 +795,7 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     out->stop_by_timeout = s->stop_by_timeout;
     out->standstill = standstill_meas;
     out->inputs_valid = inputs_valid;
+    out->startup_reason = (s->state == IG_MONITOR_START_UP) ? startup_reason_of(&v) : IG_MONITOR_WAIT_NONE;
     out->payload_status = s->payload_status;
     out->payload_mass_kg = s->payload_mass_kg;
     out->cycle = s->cycle;

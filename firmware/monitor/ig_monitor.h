@@ -81,7 +81,9 @@ typedef enum {
 
 typedef enum {
     IG_MONITOR_FAULT_NONE = 0,
-    /* runtime faults: category 1 (controlled stop) */
+    /* runtime faults 1..15 (category: docs/monitor.md "Faults"; 1 is category
+     * 0 unless the speed is already falling along the stop envelope, 2..6
+     * category 0, 7..9 category 1) */
     IG_MONITOR_FAULT_OVERSPEED = 1,          /* measured point speed above its limit too long */
     IG_MONITOR_FAULT_MEAS_NONFINITE = 2,     /* persistent: NaN/Inf in measured q/dq */
     IG_MONITOR_FAULT_MEAS_POS_RANGE = 3,     /* persistent: q outside limits + margin */
@@ -90,7 +92,8 @@ typedef enum {
     IG_MONITOR_FAULT_MEAS_STALE = 6,         /* persistent: some joints' data too old */
     IG_MONITOR_FAULT_CMD_INVALID = 7,        /* persistent: command NaN/Inf or beyond vel_max + margin */
     IG_MONITOR_FAULT_CMD_STALE = 8,          /* persistent: command too old */
-    /* runtime faults: category 0 (stop output at once) */
+    IG_MONITOR_FAULT_CMD_SECOND_SENDER = 9,  /* a second sender on a command input id (inputs.cmd_second_sender) */
+    /* runtime faults 16..31: category 0 (stop output at once) */
     IG_MONITOR_FAULT_DATA_LOSS = 16,         /* every joint's measured data too old */
     IG_MONITOR_FAULT_INTERNAL = 17,          /* ig_assert_failed() */
     IG_MONITOR_FAULT_MODEL = 18,             /* rigid-body model failed (e.g. IG_E_NOT_PD) */
@@ -99,6 +102,13 @@ typedef enum {
     IG_MONITOR_FAULT_DRIVE_HEARTBEAT = 20,   /* a drive's CiA 301 heartbeat (or statusword PDO) missed the consumer time */
     IG_MONITOR_FAULT_DRIVE_NMT = 21,         /* a drive left NMT Operational */
     IG_MONITOR_FAULT_DRIVE_FAULT = 22,       /* a drive's statusword reports a fault (CiA 402 bit 3) */
+    IG_MONITOR_FAULT_STOP_ENVELOPE = 23,     /* a category-1 stop left its deceleration envelope (SS1-r) */
+    IG_MONITOR_FAULT_CYCLE_BREAK = 24,       /* the monitor's own cycle broke beyond its bound (inputs.cycle_break) */
+    IG_MONITOR_FAULT_MEAS_SECOND_SENDER = 25, /* a second sender on a measured-data id (inputs.meas_second_sender) */
+    IG_MONITOR_FAULT_FOREIGN_TX = 26,        /* a frame on one of the monitor's own output ids it did not send */
+    IG_MONITOR_FAULT_RESTART = 27,           /* restart of the process/MCU not preceded by a clean stop */
+    /* persistent measured-data faults (codes 2..6) are category 0 as well:
+     * with rejected measured data standstill cannot be confirmed */
     /* configuration faults (ig_monitor_init), each names the field */
     IG_MONITOR_FAULT_CFG_NULL = 32,              /* cfg or state pointer NULL */
     IG_MONITOR_FAULT_CFG_ROBOT = 33,             /* robot: NULL or refused by ig_rbd_model_init_f */
@@ -142,6 +152,29 @@ typedef enum {
     IG_MONITOR_PAYLOAD_REFUSED_MOVING = 2, /* last request refused: not at standstill / not running */
     IG_MONITOR_PAYLOAD_REFUSED_RANGE = 3   /* last request refused: outside the plausible bounds */
 } ig_monitor_payload_status;
+
+/* Why the monitor waits in START_UP (outputs.startup_reason; STATUS bits
+ * 57..59). The first that applies, in this order. */
+typedef enum {
+    IG_MONITOR_WAIT_NONE = 0,          /* not in START_UP */
+    IG_MONITOR_WAIT_JOINT_STATE = 1,   /* some joint's measured data missing or older than stale_cycles */
+    IG_MONITOR_WAIT_MEAS_INVALID = 2,  /* measured data rejected (NaN, range, velocity, consistency) */
+    IG_MONITOR_WAIT_COMMAND = 3,       /* the velocity request missing or older than stale_cycles */
+    IG_MONITOR_WAIT_CMD_INVALID = 4,   /* the velocity request rejected (NaN, beyond vel_max + margin) */
+    IG_MONITOR_WAIT_VALID_CYCLES = 5   /* all valid: counting startup_cycles */
+} ig_monitor_startup_reason;
+
+/* Deceleration envelope of a category-1 stop (SS1-r, IEC 61800-5-2 4.2.2.3):
+ * in stop cycle k every monitored joint speed |dq_j| and point speed |v_p|
+ * must stay at or below
+ *   v0 * clamp(1 - (k - L) / stop_ramp_cycles, 0, 1) * (1 + TOL_REL) + tol_abs
+ * with v0 the larger of the measured and the commanded speed when the stop
+ * began, L = ceil(latency_s / cycle_s) + 1 cycles (the command's transport
+ * and the drive's reaction), tol_abs = standstill_rad_s (joints) or
+ * overspeed_tol_m_s (points). TOL_REL covers the drive's tracking error on a
+ * linear ramp (a few per cent of the speed); beyond it the drives are not
+ * following the stop: stop output at once (IG_MONITOR_FAULT_STOP_ENVELOPE). */
+#define IG_MONITOR_STOP_ENVELOPE_TOL_REL 0.05f
 
 /* ---- configuration ------------------------------------------------------ */
 
@@ -211,6 +244,15 @@ typedef struct {
      * supervision, IG_MONITOR_FAULT_DRIVE_*), NONE if there is none. Acted
      * on in RUN and SAFE_STOP: FAULT at once with this code. */
     ig_monitor_fault external_fault;
+    /* integrity events of this cycle, from the app (each latches its fault):
+     * the monitor's cycle broke beyond its bound (deadline missed beyond the
+     * tolerance, stall, watchdog); a second sender seen on a command input
+     * id (category 1), on a measured-data id (category 0); a frame on an own
+     * output id this node did not send (category 0) */
+    bool cycle_break;
+    bool cmd_second_sender;
+    bool meas_second_sender;
+    bool foreign_tx;
 } ig_monitor_inputs;
 
 /* ---- outputs ------------------------------------------------------------- */
@@ -260,6 +302,8 @@ typedef struct {
     uint32_t payload_refused;
     uint32_t reset_refused;
     uint32_t overspeed_cycles;
+    uint32_t envelope_violations;  /* cycles a category-1 stop left its envelope */
+    uint32_t integrity_events;     /* cycle breaks, second senders, foreign frames reported */
 } ig_monitor_counters;
 
 typedef struct {
@@ -276,6 +320,7 @@ typedef struct {
     bool stop_by_timeout;               /* the stop output came from the timeout, not standstill */
     bool standstill;
     bool inputs_valid;                  /* every input of this cycle accepted */
+    ig_monitor_startup_reason startup_reason; /* why START_UP waits (NONE in other states) */
     ig_monitor_payload_status payload_status;
     float payload_mass_kg;              /* payload currently applied */
     uint32_t cycle;
@@ -328,6 +373,11 @@ typedef struct {
     uint32_t input_fault_run;          /* consecutive cycles with a rejected input */
     ig_monitor_fault input_fault_kind; /* first kind in the current run */
     uint32_t overspeed_run;
+    float overspeed_v_start;           /* fastest monitored point speed when the overspeed run began */
+    float env_v0_joint[IG_MAX_JOINTS]; /* envelope start speeds of the current category-1 stop */
+    float env_v0_point[IG_MAX_POINTS];
+    uint32_t meas_fault_run;           /* consecutive cycles with rejected measured data */
+    ig_monitor_fault meas_fault_kind;  /* first measured-data kind in the current run */
     uint32_t valid_run;                /* consecutive fully valid cycles (start-up) */
     ig_monitor_payload_status payload_status;
     float payload_mass_kg;
@@ -362,9 +412,17 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
 /* Inputs with every value missing (ages IG_MONITOR_AGE_NEVER, zeros). */
 void ig_monitor_inputs_clear(ig_monitor_inputs *in);
 
+/* A restart (process or MCU) that was not preceded by a clean stop: the
+ * target calls this after ig_monitor_init when it knows (a reset-cause
+ * register, a run marker left by a process that did not exit cleanly). The
+ * state goes to FAULT (IG_MONITOR_FAULT_RESTART, category 0), which only a
+ * reset at standstill clears. No effect on a state init refused. */
+void ig_monitor_note_restart(ig_monitor_state *s);
+
 /* Names for logs and the command line (never NULL). */
 const char *ig_monitor_state_name(ig_monitor_state_id st);
 const char *ig_monitor_fault_name(ig_monitor_fault f);
+const char *ig_monitor_startup_reason_name(ig_monitor_startup_reason r);
 
 /* Target check: runs IG_MONITOR_VECTOR_COUNT steps of the default
  * configuration for robot over a fixed list of built-in input vectors and

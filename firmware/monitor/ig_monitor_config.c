@@ -230,6 +230,7 @@ const char *ig_monitor_fault_name(ig_monitor_fault f)
     case IG_MONITOR_FAULT_MEAS_STALE: n = "meas_stale"; break;
     case IG_MONITOR_FAULT_CMD_INVALID: n = "cmd_invalid"; break;
     case IG_MONITOR_FAULT_CMD_STALE: n = "cmd_stale"; break;
+    case IG_MONITOR_FAULT_CMD_SECOND_SENDER: n = "cmd_second_sender"; break;
     case IG_MONITOR_FAULT_DATA_LOSS: n = "data_loss"; break;
     case IG_MONITOR_FAULT_INTERNAL: n = "internal"; break;
     case IG_MONITOR_FAULT_MODEL: n = "model"; break;
@@ -237,6 +238,11 @@ const char *ig_monitor_fault_name(ig_monitor_fault f)
     case IG_MONITOR_FAULT_DRIVE_HEARTBEAT: n = "drive_heartbeat"; break;
     case IG_MONITOR_FAULT_DRIVE_NMT: n = "drive_nmt"; break;
     case IG_MONITOR_FAULT_DRIVE_FAULT: n = "drive_fault"; break;
+    case IG_MONITOR_FAULT_STOP_ENVELOPE: n = "stop_envelope"; break;
+    case IG_MONITOR_FAULT_CYCLE_BREAK: n = "cycle_break"; break;
+    case IG_MONITOR_FAULT_MEAS_SECOND_SENDER: n = "meas_second_sender"; break;
+    case IG_MONITOR_FAULT_FOREIGN_TX: n = "foreign_tx"; break;
+    case IG_MONITOR_FAULT_RESTART: n = "restart"; break;
     case IG_MONITOR_FAULT_CFG_NULL: n = "cfg_null"; break;
     case IG_MONITOR_FAULT_CFG_ROBOT: n = "cfg_robot"; break;
     case IG_MONITOR_FAULT_CFG_POINT_MASK: n = "cfg_point_mask"; break;
@@ -264,6 +270,21 @@ const char *ig_monitor_fault_name(ig_monitor_fault f)
     case IG_MONITOR_FAULT_CFG_STARTUP: n = "cfg_startup_cycles"; break;
     case IG_MONITOR_FAULT_CFG_PAYLOAD: n = "cfg_payload"; break;
     case IG_MONITOR_FAULT_CFG_DIRECTION: n = "cfg_direction_eps_m_s"; break;
+    default: n = "unknown"; break;
+    }
+    return n;
+}
+
+const char *ig_monitor_startup_reason_name(ig_monitor_startup_reason r)
+{
+    const char *n = "unknown";
+    switch (r) {
+    case IG_MONITOR_WAIT_NONE: n = "none"; break;
+    case IG_MONITOR_WAIT_JOINT_STATE: n = "wait_joint_state"; break;
+    case IG_MONITOR_WAIT_MEAS_INVALID: n = "wait_meas_invalid"; break;
+    case IG_MONITOR_WAIT_COMMAND: n = "wait_command"; break;
+    case IG_MONITOR_WAIT_CMD_INVALID: n = "wait_cmd_invalid"; break;
+    case IG_MONITOR_WAIT_VALID_CYCLES: n = "wait_valid_cycles"; break;
     default: n = "unknown"; break;
     }
     return n;

@@ -157,6 +157,36 @@ static void faulty_cycle(fault_kind k)
     ig_monitor_step(&g_s, &g_in, &g_out);
 }
 
+/* Measured-data faults: standstill cannot be confirmed, so the stop
+ * output comes at once (category 0, issue 12); command faults: a
+ * category-1 stop supervised on the valid measured data. */
+static void check_input_fault_cat0(fault_kind k, ig_monitor_fault expected)
+{
+    base_config();
+    to_run();
+    for (int i = 0; i < (int)g_cfg.input_fault_cycles; i++) {
+        faulty_cycle(k);
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN); /* just below: ridden through */
+        IG_CHECK(!g_out.stop_output);
+    }
+    uint32_t c0 = g_out.cycle;
+    faulty_cycle(k); /* just above */
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, expected);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
+    IG_CHECK_EQ_INT(last_transition()->from, IG_MONITOR_RUN);
+    IG_CHECK_EQ_INT(last_transition()->to, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_U(last_transition()->cycle, c0 + 1u);
+    for (int j = 0; j < IG_MAX_JOINTS; j++) {
+        IG_CHECK_EQ_DBL(g_out.dq_out_rad_s[j], 0.0);
+    }
+    /* latched: valid data again does not leave FAULT without a reset */
+    cycles(50);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK(g_out.stop_output);
+}
+
 static int check_input_fault(fault_kind k, ig_monitor_fault expected)
 {
     /* just below the persistence threshold: no stop */
@@ -202,27 +232,46 @@ static int check_input_fault(fault_kind k, ig_monitor_fault expected)
 
 static void test_persistent_meas_nan_stops(void)
 {
-    int n = check_input_fault(K_NAN, IG_MONITOR_FAULT_MEAS_NONFINITE);
+    check_input_fault_cat0(K_NAN, IG_MONITOR_FAULT_MEAS_NONFINITE);
     IG_CHECK(g_out.counters.meas_nonfinite > 0u);
-    IG_CHECK(g_out.stop_by_timeout); /* standstill cannot be confirmed on invalid data */
-    /* the timeout exactly: stop_timeout_cycles cycles after the stop began,
-     * not one earlier (checked inside: the stop output was off until then) */
-    IG_CHECK_EQ_INT(n, g_cfg.stop_timeout_cycles);
 }
 static void test_persistent_pos_range_stops(void)
 {
-    (void)check_input_fault(K_POS, IG_MONITOR_FAULT_MEAS_POS_RANGE);
+    check_input_fault_cat0(K_POS, IG_MONITOR_FAULT_MEAS_POS_RANGE);
     IG_CHECK(g_out.counters.meas_pos_range > 0u);
 }
 static void test_persistent_vel_range_stops(void)
 {
-    (void)check_input_fault(K_VEL, IG_MONITOR_FAULT_MEAS_VEL_RANGE);
+    check_input_fault_cat0(K_VEL, IG_MONITOR_FAULT_MEAS_VEL_RANGE);
     IG_CHECK(g_out.counters.meas_vel_range > 0u);
 }
 static void test_persistent_stale_joint_stops(void)
 {
-    (void)check_input_fault(K_STALE_ONE, IG_MONITOR_FAULT_MEAS_STALE);
+    check_input_fault_cat0(K_STALE_ONE, IG_MONITOR_FAULT_MEAS_STALE);
     IG_CHECK(g_out.counters.meas_stale > 0u);
+}
+
+/* A command fault stops in category 1; if the measured data then fail for
+ * longer than input_fault_cycles during the ramp, the stop can no longer be
+ * supervised: stop output at once. */
+static void test_meas_fault_during_safe_stop_is_category_0(void)
+{
+    base_config();
+    to_run();
+    for (int i = 0; i <= (int)g_cfg.input_fault_cycles; i++) {
+        faulty_cycle(K_CMD_STALE);
+    }
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_SAFE_STOP);
+    IG_CHECK(!g_out.stop_output);
+    for (int i = 0; i < (int)g_cfg.input_fault_cycles; i++) {
+        faulty_cycle(K_STALE_ONE);
+        IG_CHECK(!g_out.stop_output || g_out.state == IG_MONITOR_FAULT);
+    }
+    faulty_cycle(K_STALE_ONE);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_MEAS_STALE);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
 }
 static void test_persistent_cmd_nan_stops(void)
 {
@@ -369,26 +418,117 @@ static void test_overspeed_boundary_and_stop(void)
         cycle_with(fast, NULL);
     }
     IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
+    uint32_t c0 = g_out.cycle;
     cycle_with(fast, NULL);
+    /* the drives have shown they do not follow the clamp (the speed is not
+     * falling): a category-1 stop would rely on them, so the stop output
+     * comes at once (issue 12; the old code ramped for up to 500 ms) */
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_OVERSPEED);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
+    IG_CHECK_EQ_INT(last_transition()->from, IG_MONITOR_RUN);
+    IG_CHECK_EQ_INT(last_transition()->to, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_U(last_transition()->cycle, c0 + 1u);
+}
+
+/* Overspeed while the measured speed is already falling at least at the
+ * stop ramp's rate: a category-1 stop, supervised by its envelope; the
+ * drives following the ramp reach standstill and the stop output. */
+static void test_overspeed_falling_speed_is_a_monitored_stop(void)
+{
+    base_config();
+    to_run();
+    const float v0 = 1.5f;
+    const float dec = 2.0f * v0 / (float)g_cfg.stop_ramp_cycles; /* twice the ramp's rate */
+    float d[IG_MAX_JOINTS] = {0};
+    float v = v0;
+    d[0] = v;
+    cycle_with(d, NULL);
+    int n = 0;
+    while ((g_out.state == IG_MONITOR_RUN) && (n < 100)) {
+        v = fmaxf(v - dec, 0.0f);
+        d[0] = v;
+        cycle_with(d, NULL);
+        n++;
+    }
     IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_SAFE_STOP);
     IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_OVERSPEED);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT1);
     IG_CHECK(!g_out.stop_output);
-    /* the drives now follow the zero command: decelerate within the ramp to standstill */
-    float v = 1.5f;
-    int n = 0;
+    n = 0;
     while ((g_out.state == IG_MONITOR_SAFE_STOP) && (n < 100000)) {
-        v = fmaxf(v - 0.05f, 0.0f);
-        float d[IG_MAX_JOINTS] = {0};
+        v = fmaxf(v - dec, 0.0f);
         d[0] = v;
         cycle_with(d, NULL);
         n++;
     }
     IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_OVERSPEED);
     IG_CHECK(g_out.stop_output);
     IG_CHECK(!g_out.stop_by_timeout);
-    IG_CHECK_LE(n, (double)g_cfg.stop_timeout_cycles);
+    IG_CHECK_EQ_U(g_out.counters.envelope_violations, 0u);
+}
+
+/* SS1-r: during a category-1 stop a joint that stops decelerating (or
+ * accelerates) leaves the envelope; the stop output comes in that cycle,
+ * not at the 500 ms timeout. */
+static void test_stop_envelope_violation_asserts_stop_output(void)
+{
+    base_config();
+    g_cfg.region_guarded[IG_REGION_NASAL] = false; /* let the command through unclamped */
+    g_cfg.region_guarded[IG_REGION_LARYNX] = false;
+    g_cfg.region_guarded[IG_REGION_CHEST] = false;
+    g_cfg.region_guarded[IG_REGION_FRONTAL] = true;
+    g_cfg.force_limit_N[IG_REGION_FRONTAL] = 1.0e5f;
+    to_run();
+    float cmd[IG_MAX_JOINTS] = {0};
+    float d[IG_MAX_JOINTS] = {0};
+    cmd[0] = 0.5f;
+    d[0] = 0.5f;
+    for (int i = 0; i < 5; i++) {
+        cycle_with(d, cmd);
+    }
+    /* the command goes stale: category-1 stop; the drive keeps 0.5 rad/s */
+    for (int j = 0; j < (int)g_robot->n_joints; j++) {
+        g_in.cmd_age_cycles[j] = IG_MONITOR_AGE_NEVER;
+    }
+    int n = 0;
+    int k_stop = -1;
+    uint32_t c_env = 0u;
+    while ((g_out.state != IG_MONITOR_FAULT) && (n < 1000)) {
+        for (int j = 0; j < (int)g_robot->n_joints; j++) {
+            g_q[j] += g_dq[j] * g_cfg.cycle_s;
+            g_in.q_rad[j] = g_q[j];
+            g_in.dq_rad_s[j] = g_dq[j];
+            g_in.meas_age_cycles[j] = 0u;
+            g_in.cmd_age_cycles[j] = IG_MONITOR_AGE_NEVER;
+        }
+        ig_monitor_step(&g_s, &g_in, &g_out);
+        if ((g_out.state == IG_MONITOR_SAFE_STOP) && (k_stop < 0)) {
+            k_stop = n;
+            IG_CHECK(!g_out.stop_output);
+        }
+        c_env = g_out.cycle;
+        n++;
+    }
+    IG_CHECK_GE(k_stop, 0);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_STOP_ENVELOPE);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
+    IG_CHECK(!g_out.stop_by_timeout);
+    IG_CHECK_EQ_U(g_out.counters.envelope_violations, 1u);
+    /* the first cycle beyond the envelope: 0.5 > 0.5 (1 - (k - L)/R) 1.05 + 0.01
+     * from k - L > R (0.06 / 1.05 / 0.5) = 34 cycles on (L = 5 at 4 ms latency) */
+    const double lag = 5.0;
+    const double k_expect = lag + (double)g_cfg.stop_ramp_cycles * (1.0 - (0.5 - 0.01) / (0.5 * 1.05));
+    IG_CHECK_NEAR((double)(n - k_stop - 1), k_expect, 1.5);
+    IG_CHECK_LT((double)(n - k_stop), (double)g_cfg.stop_timeout_cycles);
+    (void)c_env;
+    /* the fault is in the log after the SAFE_STOP that preceded it */
     IG_CHECK_EQ_INT(last_transition()->from, IG_MONITOR_SAFE_STOP);
-    IG_CHECK_EQ_INT(last_transition()->to, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(last_transition()->fault, IG_MONITOR_FAULT_STOP_ENVELOPE);
 }
 
 /* The overspeed threshold itself: with an allowance above every allowed
@@ -605,6 +745,131 @@ static void test_reset_only_at_standstill_with_valid_data(void)
     IG_CHECK_EQ_INT(g_out.log[3].to, IG_MONITOR_RUN);
 }
 
+/* ---- latched integrity faults (issue 12) ---------------------------------- */
+
+/* A break in the monitor's own cycle (a stall, a missed deadline beyond
+ * the tolerance, a watchdog) latches a category-0 fault in any state; valid
+ * data afterwards never bring it back to RUN; one reset at standstill does. */
+static void test_cycle_break_latches_until_reset(void)
+{
+    static const ig_monitor_state_id from[2] = {IG_MONITOR_RUN, IG_MONITOR_START_UP};
+    for (int i = 0; i < 2; i++) {
+        base_config();
+        if (from[i] == IG_MONITOR_RUN) {
+            to_run();
+        } else {
+            start();
+            cycles(2);
+            IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_START_UP);
+        }
+        g_in.cycle_break = true;
+        cycles(1);
+        g_in.cycle_break = false;
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+        IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_CYCLE_BREAK);
+        IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+        IG_CHECK(g_out.stop_output);
+        cycles(1000); /* motion data fine again: no way back by itself */
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+        IG_CHECK(g_out.stop_output);
+        /* a reset in a cycle that breaks again is refused */
+        g_in.fault_reset_request = true;
+        g_in.cycle_break = true;
+        cycles(1);
+        g_in.cycle_break = false;
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+        g_in.fault_reset_request = true;
+        cycles(1);
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_START_UP);
+        cycles((int)g_cfg.startup_cycles);
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
+    }
+}
+
+static void test_second_senders_and_foreign_frames_stop(void)
+{
+    /* on a command id: category 1 (the measured data still supervise the stop) */
+    base_config();
+    to_run();
+    g_in.cmd_second_sender = true;
+    cycles(1);
+    g_in.cmd_second_sender = false;
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_SAFE_STOP);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_CMD_SECOND_SENDER);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT1);
+    cycles(5);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT); /* at standstill */
+    IG_CHECK(g_out.stop_output);
+    /* on a measured-data id or an own output id: category 0 */
+    bool *flags[2] = {&g_in.meas_second_sender, &g_in.foreign_tx};
+    ig_monitor_fault codes[2] = {IG_MONITOR_FAULT_MEAS_SECOND_SENDER, IG_MONITOR_FAULT_FOREIGN_TX};
+    for (int i = 0; i < 2; i++) {
+        to_run();
+        *flags[i] = true;
+        cycles(1);
+        *flags[i] = false;
+        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+        IG_CHECK_EQ_INT(g_out.fault, codes[i]);
+        IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+        IG_CHECK(g_out.stop_output);
+        IG_CHECK_EQ_U(g_out.counters.integrity_events, 1u);
+    }
+    /* in START_UP a second sender latches too */
+    start();
+    cycles(1);
+    g_in.cmd_second_sender = true;
+    cycles(1);
+    g_in.cmd_second_sender = false;
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    cycles((int)g_cfg.startup_cycles + 5);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+}
+
+static void test_restart_latches_until_reset(void)
+{
+    base_config();
+    start();
+    ig_monitor_note_restart(&g_s);
+    cycles((int)g_cfg.startup_cycles + 20);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_RESTART);
+    IG_CHECK(g_out.stop_output);
+    g_in.fault_reset_request = true;
+    cycles(1);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_START_UP);
+    cycles((int)g_cfg.startup_cycles);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
+}
+
+/* Why START_UP waits is in the outputs (and STATUS). */
+static void test_startup_reason_says_what_is_missing(void)
+{
+    base_config();
+    start();
+    ig_monitor_inputs_clear(&g_in);
+    ig_monitor_step(&g_s, &g_in, &g_out);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_JOINT_STATE);
+    /* joint states arrive, no velocity request */
+    for (int j = 0; j < (int)g_robot->n_joints; j++) {
+        g_in.q_rad[j] = g_q[j];
+        g_in.dq_rad_s[j] = 0.0f;
+        g_in.meas_age_cycles[j] = 0u;
+    }
+    ig_monitor_step(&g_s, &g_in, &g_out);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_START_UP);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_COMMAND);
+    IG_CHECK(strcmp(ig_monitor_startup_reason_name(g_out.startup_reason), "wait_command") == 0);
+    faulty_cycle(K_CMD_NAN);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_CMD_INVALID);
+    faulty_cycle(K_POS);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_MEAS_INVALID);
+    cycles(1);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_VALID_CYCLES);
+    cycles((int)g_cfg.startup_cycles);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
+    IG_CHECK_EQ_INT(g_out.startup_reason, IG_MONITOR_WAIT_NONE);
+}
+
 /* ---- payload ---------------------------------------------------------------- */
 
 static void test_payload_accepted_only_at_standstill_and_in_bounds(void)
@@ -743,6 +1008,13 @@ int main(int argc, char **argv)
     IG_RUN(test_consistency_boundary);
     IG_RUN(test_overspeed_boundary_and_stop);
     IG_RUN(test_overspeed_tolerance_boundary);
+    IG_RUN(test_overspeed_falling_speed_is_a_monitored_stop);
+    IG_RUN(test_stop_envelope_violation_asserts_stop_output);
+    IG_RUN(test_meas_fault_during_safe_stop_is_category_0);
+    IG_RUN(test_cycle_break_latches_until_reset);
+    IG_RUN(test_second_senders_and_foreign_frames_stop);
+    IG_RUN(test_restart_latches_until_reset);
+    IG_RUN(test_startup_reason_says_what_is_missing);
     IG_RUN(test_safe_stop_ramp_is_bounded_and_keeps_the_path);
     IG_RUN(test_loss_of_all_joint_data_stops_at_once);
     IG_RUN(test_internal_error_stops_at_once);
