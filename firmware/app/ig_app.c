@@ -78,6 +78,9 @@ ig_status ig_app_config_default(ig_app_config *cfg, const ig_robot_desc *robot, 
     cfg->cia402_xcheck.tol_abs_rad_s = 0.05f;
     cfg->cia402_xcheck.tol_rel = 0.1f;
     cfg->cia402_xcheck.dt_min_us = cfg->cycle_us / 2u;
+    cfg->cycle_late_max_us = (uint32_t)cfg->monitor.stale_cycles * cfg->cycle_us;
+    cfg->sync_rx = (profile == IG_APP_PROFILE_CIA402);
+    cfg->sync_id = cfg->cia402.sync_id;
     cfg->cia402_xcheck.dt_max_us = 3u * cfg->cycle_us;
     return IG_OK;
 }
@@ -96,55 +99,112 @@ static ig_status check_bus_load(const ig_app_config *cfg, ig_app_bus_load_result
     return (res->worst_ppm <= IG_BUSLOAD_GUIDELINE_PPM) ? IG_OK : IG_E_CONFIG;
 }
 
-static void add_filter(ig_hal_can_filter *f, uint8_t *n, uint32_t id)
+/* One id (or an id range by mask): a filter and its guard. The last filter
+ * slot is left to a wrapping HAL (the bus-synchronous tick adds its start
+ * id); false if the list is full. */
+static bool add_id(ig_app *app, ig_hal_can_filter *f, uint32_t id, uint32_t mask, ig_app_id_role role)
 {
-    if (*n < IG_HAL_MAX_FILTERS) {
-        f[*n].id = id;
-        f[*n].mask = IG_CAN_SFF_MASK;
-        f[*n].eff = false;
-        (*n)++;
+    for (uint8_t i = 0u; i < app->n_guards; i++) {
+        if ((app->guard[i].id == id) && (app->guard[i].mask == mask)) {
+            return true; /* already watched (e.g. the SYNC id given twice) */
+        }
+    }
+    if (app->n_guards >= (IG_HAL_MAX_FILTERS - 1u)) {
+        return false;
+    }
+    const uint8_t n = app->n_guards;
+    f[n].id = id;
+    f[n].mask = mask;
+    f[n].eff = false;
+    app->guard[n].id = id;
+    app->guard[n].mask = mask;
+    app->guard[n].role = role;
+    app->guard[n].err_bits = 0u;
+    app->guard[n].last_hash = 0u;
+    app->guard[n].have_hash = false;
+    app->guard[n].last_sync = 0u;
+    app->guard[n].have_sync = false;
+    app->n_guards = (uint8_t)(n + 1u);
+    return true;
+}
+
+/* The ids this app sends: a frame on one of them is another node's
+ * (foreign). Watched as far as filter slots remain after the inputs
+ * (app->unwatched_tx counts the rest; a 7-joint CiA 402 drive set with
+ * statusword PDOs uses most slots for inputs). */
+static void add_own_tx(ig_app *app, ig_hal_can_filter *f, uint32_t id, uint32_t mask)
+{
+    if (!add_id(app, f, id, mask, IG_APP_ROLE_OWN_TX)) {
+        app->unwatched_tx++;
     }
 }
 
-/* Exactly the ids this app receives. */
-static uint8_t build_filters(const ig_app_config *cfg, uint8_t n_joints, ig_hal_can_filter *f)
+/* Exactly the ids this app receives (all must fit), then the ids it sends.
+ * False if the inputs do not fit. */
+static bool build_filters(ig_app *app, const ig_app_config *cfg, uint8_t n_joints, ig_hal_can_filter *f)
 {
-    uint8_t n = 0u;
+    bool ok = true;
+    const uint32_t sff = IG_CAN_SFF_MASK;
+    const uint8_t n_groups = div_ceil_u8(n_joints, IG_NATIVE_JOINTS_PER_GROUP);
     if (cfg->profile == IG_APP_PROFILE_NATIVE) {
         for (uint8_t j = 0u; j < n_joints; j++) {
-            add_filter(f, &n, IG_NATIVE_ID_JOINT_STATE_BASE + j);
+            ok = add_id(app, f, IG_NATIVE_ID_JOINT_STATE_BASE + j, sff, IG_APP_ROLE_MEAS) && ok;
         }
         if (cfg->bus.fd) {
-            add_filter(f, &n, IG_NATIVE_ID_JOINT_STATES_FD);
+            ok = add_id(app, f, IG_NATIVE_ID_JOINT_STATES_FD, sff, IG_APP_ROLE_MEAS) && ok;
         }
     } else {
         for (uint8_t j = 0u; j < n_joints; j++) {
-            add_filter(f, &n, cfg->cia402.joint[j].tpdo_id);
+            ok = add_id(app, f, cfg->cia402.joint[j].tpdo_id, sff, IG_APP_ROLE_MEAS) && ok;
             if (cfg->cia402.joint[j].status_tpdo_id != 0u) {
-                add_filter(f, &n, cfg->cia402.joint[j].status_tpdo_id);
+                ok = add_id(app, f, cfg->cia402.joint[j].status_tpdo_id, sff, IG_APP_ROLE_MEAS) && ok;
             }
             if (cfg->cia402_gateway) {
-                add_filter(f, &n, cfg->cia402.joint[j].rpdo_id); /* the controller's command */
+                /* the controller's command */
+                ok = add_id(app, f, cfg->cia402.joint[j].rpdo_id, sff, IG_APP_ROLE_CMD) && ok;
             }
         }
-        if ((cfg->cia402.heartbeat_consumer_ms != 0u) && (n < IG_HAL_MAX_FILTERS)) {
+        if (cfg->cia402.heartbeat_consumer_ms != 0u) {
             /* every CiA 301 heartbeat 0x700..0x77F in one filter */
-            f[n].id = IG_CIA402_HEARTBEAT_BASE;
-            f[n].mask = 0x780u;
-            f[n].eff = false;
-            n++;
+            ok = add_id(app, f, IG_CIA402_HEARTBEAT_BASE, 0x780u, IG_APP_ROLE_MEAS) && ok;
         }
     }
-    for (uint8_t g = 0u; g < div_ceil_u8(n_joints, IG_NATIVE_JOINTS_PER_GROUP); g++) {
-        add_filter(f, &n, IG_NATIVE_ID_VEL_REQUEST_BASE + g);
+    for (uint8_t g = 0u; g < n_groups; g++) {
+        ok = add_id(app, f, IG_NATIVE_ID_VEL_REQUEST_BASE + g, sff, IG_APP_ROLE_CMD) && ok;
     }
     if (cfg->bus.fd) {
-        add_filter(f, &n, IG_NATIVE_ID_VEL_REQUEST_FD);
-        add_filter(f, &n, IG_NATIVE_ID_CONFIG_REQUEST_FD);
+        ok = add_id(app, f, IG_NATIVE_ID_VEL_REQUEST_FD, sff, IG_APP_ROLE_CMD) && ok;
+        ok = add_id(app, f, IG_NATIVE_ID_CONFIG_REQUEST_FD, sff, IG_APP_ROLE_EVENT) && ok;
     }
-    add_filter(f, &n, IG_NATIVE_ID_CONFIG_REQUEST);
-    add_filter(f, &n, IG_NATIVE_ID_FAULT_RESET);
-    return n;
+    ok = add_id(app, f, IG_NATIVE_ID_CONFIG_REQUEST, sff, IG_APP_ROLE_EVENT) && ok;
+    ok = add_id(app, f, IG_NATIVE_ID_FAULT_RESET, sff, IG_APP_ROLE_EVENT) && ok;
+    if (cfg->sync_rx) {
+        ok = add_id(app, f, cfg->sync_id, sff, IG_APP_ROLE_SYNC) && ok;
+    }
+    /* own output ids: the command first (the drives follow it) */
+    if (cfg->profile == IG_APP_PROFILE_CIA402) {
+        for (uint8_t j = 0u; (j < n_joints) && !cfg->cia402_gateway; j++) {
+            add_own_tx(app, f, cfg->cia402.joint[j].rpdo_id, sff);
+        }
+    } else if (cfg->bus.fd) {
+        add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_FD, sff);
+    } else {
+        for (uint8_t g = 0u; g < n_groups; g++) {
+            add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_BASE + g, sff);
+        }
+    }
+    add_own_tx(app, f, IG_NATIVE_ID_STATUS, sff);
+    add_own_tx(app, f, IG_NATIVE_ID_HEARTBEAT_BASE, sff);
+    add_own_tx(app, f, IG_NATIVE_ID_CONFIG_ACK, sff);
+    if (cfg->bus.fd) {
+        add_own_tx(app, f, IG_NATIVE_ID_CONFIG_ACK_FD, sff);
+        add_own_tx(app, f, IG_NATIVE_ID_DIAG_FD, sff);
+    } else {
+        /* DIAG_POINT 0x140..0x143 in one filter */
+        add_own_tx(app, f, IG_NATIVE_ID_DIAG_POINT_BASE, 0x7FCu);
+        add_own_tx(app, f, IG_NATIVE_ID_DIAG_FORCES, sff);
+    }
+    return ok;
 }
 
 ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal)
@@ -218,8 +278,11 @@ ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal)
         app->applied_payload.mass_kg = (float)robot->tool.mass_kg;
     }
     ig_hal_can_filter filters[IG_HAL_MAX_FILTERS];
-    const uint8_t nf = build_filters(cfg, app->n_joints, filters);
-    st = ig_hal_can_set_filters(hal, filters, nf);
+    if (!build_filters(app, cfg, app->n_joints, filters) || (cfg->sync_rx && (cfg->sync_id > IG_CAN_SFF_MASK))) {
+        app->init_error = IG_APP_INIT_HAL;
+        return IG_E_CONFIG;
+    }
+    st = ig_hal_can_set_filters(hal, filters, app->n_guards);
     if ((st != IG_OK) && (st != IG_E_UNSUPPORTED)) {
         app->init_error = IG_APP_INIT_HAL;
         return IG_E_IO;
@@ -250,12 +313,50 @@ ig_status ig_app_init(ig_app *app, const ig_app_config *cfg, const ig_hal *hal)
     return IG_OK;
 }
 
+static void note_lateness(ig_app *app, uint64_t late_us)
+{
+    const uint32_t late = (late_us > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)late_us;
+    if (late > app->counters.max_late_us) {
+        app->counters.max_late_us = late;
+    }
+    if ((app->cfg->cycle_late_max_us != 0u) && (late > app->cfg->cycle_late_max_us)) {
+        app->cycle_break_pending = true;
+        app->counters.cycle_breaks++;
+    }
+}
+
 void ig_app_note_tick(ig_app *app, const ig_hal_tick *tick)
 {
-    if ((app == NULL) || (tick == NULL)) {
+    if ((app == NULL) || (tick == NULL) || (app->cfg == NULL)) {
         return;
     }
     app->counters.overruns += tick->missed;
+    app->tick_noted = true;
+    /* the deadline this cycle belongs to vs when it started */
+    note_lateness(app, (tick->woke_us > tick->deadline_us) ? (tick->woke_us - tick->deadline_us) : 0u);
+}
+
+void ig_app_note_restart(ig_app *app)
+{
+    if ((app != NULL) && (app->init_error == IG_APP_INIT_OK)) {
+        ig_monitor_note_restart(&app->monitor);
+    }
+}
+
+/* Callers that do not report ticks: the gap between two cycles on the HAL
+ * clock (lockstep: the simulated bus clock; a stalled monitor misses its
+ * cycles and the gap shows it). */
+static void check_cycle_gap(ig_app *app)
+{
+    const uint64_t now = ig_hal_now_us(app->hal);
+    if (!app->tick_noted && (now != 0u)) {
+        if (app->have_last_cycle_us && (now > app->last_cycle_us)) {
+            const uint64_t gap = now - app->last_cycle_us;
+            note_lateness(app, (gap > (uint64_t)app->cfg->cycle_us) ? (gap - (uint64_t)app->cfg->cycle_us) : 0u);
+        }
+        app->last_cycle_us = now;
+        app->have_last_cycle_us = true;
+    }
 }
 
 /* ---- receive ------------------------------------------------------------ */
@@ -272,6 +373,81 @@ static void age_inputs(ig_app *app)
     }
     app->in.payload_request = false;
     app->in.fault_reset_request = false;
+    app->in.cycle_break = false;
+    app->in.cmd_second_sender = false;
+    app->in.meas_second_sender = false;
+    app->in.foreign_tx = false;
+}
+
+/* ---- integrity (see the header) ------------------------------------------ */
+
+static uint32_t frame_hash(const ig_can_frame *f)
+{
+    uint32_t h = 2166136261u;
+    for (uint8_t i = 0u; (i < f->len) && (i < IG_CAN_MAX_DATA); i++) {
+        h = (h ^ (uint32_t)f->data[i]) * 16777619u;
+    }
+    return (h ^ f->len) * 16777619u;
+}
+
+static uint32_t popcount32(uint32_t x)
+{
+    uint32_t c = 0u;
+    for (uint32_t k = 0u; k < 32u; k++) {
+        c += (x >> k) & 1u;
+    }
+    return c;
+}
+
+static ig_app_id_guard *guard_of(ig_app *app, uint32_t id)
+{
+    for (uint8_t i = 0u; i < app->n_guards; i++) {
+        if ((id & app->guard[i].mask) == (app->guard[i].id & app->guard[i].mask)) {
+            return &app->guard[i];
+        }
+    }
+    return NULL;
+}
+
+static void second_sender(ig_app *app, const ig_app_id_guard *g)
+{
+    app->counters.rx_second_sender++;
+    if (g->role == IG_APP_ROLE_MEAS) {
+        app->in.meas_second_sender = true;
+    } else {
+        app->in.cmd_second_sender = true;
+    }
+}
+
+/* One decoded native frame's E2E verdict (st, e2e) on its id's guard. */
+static void integrity_note(ig_app *app, const ig_can_frame *f, ig_status st, ig_e2e_status e2e)
+{
+    ig_app_id_guard *g = guard_of(app, f->id);
+    if ((g == NULL) || (g->role == IG_APP_ROLE_OWN_TX) || (g->role == IG_APP_ROLE_SYNC)) {
+        return;
+    }
+    const bool accepted = (st == IG_OK) || ((st == IG_E_SEQUENCE) && (e2e == IG_E2E_INITIAL));
+    if (accepted) {
+        g->err_bits <<= 1u;
+        g->last_hash = frame_hash(f);
+        g->have_hash = true;
+    } else if ((st == IG_E_SEQUENCE) && (e2e == IG_E2E_REPEATED)) {
+        /* same counter: an identical frame is CAN's double reception; other
+         * bytes under the same counter come from another sender */
+        if (g->have_hash && (frame_hash(f) != g->last_hash)) {
+            second_sender(app, g);
+        }
+        g->err_bits <<= 1u;
+    } else if ((st == IG_E_SEQUENCE) && (e2e == IG_E2E_WRONGSEQUENCE)) {
+        g->err_bits = (g->err_bits << 1u) | 1u;
+        if (popcount32(g->err_bits) > IG_APP_SEQ_ERRORS_MAX) {
+            second_sender(app, g);
+        }
+    } else {
+        /* CRC, length, range: counted by the caller; not a sender's signature */
+    }
+    /* the window is the 32 bits of err_bits: the last
+     * IG_APP_SEQ_WINDOW_FRAMES (= 32) frames of this id */
 }
 
 static void count_decode_error(ig_app *app, ig_status st)
@@ -329,6 +505,10 @@ static void handle_native(ig_app *app, const ig_can_frame *f)
 {
     ig_native_msg m;
     const ig_status st = ig_native_decode(&app->native_rx, f, &m);
+    integrity_note(app, f, st, app->native_rx.last_e2e);
+    if ((st == IG_OK) && (app->native_rx.last_e2e == IG_E2E_INITIAL)) {
+        app->counters.rx_first_used++; /* an event id's first frame (ig_native.h) */
+    }
     if (st != IG_OK) {
         count_decode_error(app, st);
         return;
@@ -427,6 +607,29 @@ static void handle_cia402(ig_app *app, const ig_can_frame *f)
         count_decode_error(app, (st == IG_OK) ? IG_E_RANGE : st);
         return;
     }
+    ig_app_id_guard *g = guard_of(app, f->id);
+    if ((g != NULL) && (app->sync_count > 0u)) {
+        /* one TPDO per drive per SYNC: a second one in the same SYNC period
+         * with other bytes is another sender (an identical one: a double
+         * reception, ignored) */
+        const uint32_t h = frame_hash(f);
+        if (g->have_sync && (g->last_sync == app->sync_count)) {
+            if (g->have_hash && (h != g->last_hash)) {
+                second_sender(app, g);
+            }
+            return; /* not a new sample */
+        }
+        g->have_sync = true;
+        g->last_sync = app->sync_count;
+        g->last_hash = h;
+        g->have_hash = true;
+    }
+    /* The sample's time is the SYNC it answers, not its reception: the
+     * drives sample at the SYNC; wall-clock arrival (bursts on a fast host,
+     * UML's scheduling with bus-synchronous pacing) says nothing about the
+     * interval between two samples. Without SYNCs seen: the app's cycle. */
+    s.rx_time_us = (uint64_t)((app->sync_count > 0u) ? app->sync_count : app->cycle) * (uint64_t)app->cfg->cycle_us;
+    app->counters.xcheck_done++;
     const ig_status xc = ig_cia402_xcheck_update(&app->xcheck[s.joint], &app->cfg->cia402.joint[s.joint],
                                                  &app->cfg->cia402_xcheck, &s, NULL);
     if (xc == IG_E_RANGE) {
@@ -464,8 +667,26 @@ static void receive_all(ig_app *app)
         if (st != IG_OK) {
             break;
         }
+        const ig_app_id_guard *g = guard_of(app, f.id);
+        const bool sff = (f.flags & (IG_CAN_FLAG_ERR | IG_CAN_FLAG_EFF)) == 0u;
         if ((f.flags & IG_CAN_FLAG_ERR) != 0u) {
             handle_error_frame(app, &f);
+        } else if (sff && (g != NULL) && (g->role == IG_APP_ROLE_OWN_TX)) {
+            /* another node on an id only this node sends */
+            app->counters.rx_frames++;
+            app->counters.rx_foreign_tx++;
+            app->in.foreign_tx = true;
+        } else if (sff && (g != NULL) && (g->role == IG_APP_ROLE_SYNC)) {
+            app->counters.rx_frames++;
+            if ((f.len <= 1u) && ((f.flags & (IG_CAN_FLAG_FD | IG_CAN_FLAG_RTR)) == 0u)) {
+                app->counters.rx_sync++;
+                app->sync_count++;
+            } else {
+                /* CiA 301: a SYNC has 0 or 1 data byte; anything else on
+                 * the id is malformed, counted and never acted on */
+                app->counters.rx_bad_sync++;
+                app->counters.rx_bad_length++;
+            }
         } else {
             app->counters.rx_frames++;
             if (app->cfg->profile == IG_APP_PROFILE_CIA402) {
@@ -575,6 +796,7 @@ static void send_status(ig_app *app)
     s.fault_code = (uint8_t)app->out.fault;
     s.inputs_valid = app->out.inputs_valid;
     s.payload_status = (uint8_t)app->out.payload_status;
+    s.startup_reason = (uint8_t)app->out.startup_reason;
     ig_can_frame f;
     if (ig_native_encode_status(&app->native_tx, &s, &f) == IG_OK) {
         (void)send_frame(app, &f, app->cfg->bus.fd);
@@ -711,6 +933,11 @@ void ig_app_cycle(ig_app *app)
     app->config_request_seen = false;
 
     age_inputs(app);
+    check_cycle_gap(app);
+    if (app->cycle_break_pending) {
+        app->in.cycle_break = true;
+        app->cycle_break_pending = false;
+    }
     receive_all(app);
     if (cfg->profile == IG_APP_PROFILE_CIA402) {
         ig_drive_sup_cycle(&app->drive_sup);

@@ -49,6 +49,47 @@
 
 typedef enum { IG_APP_PROFILE_NATIVE = 0, IG_APP_PROFILE_CIA402 = 1 } ig_app_profile;
 
+/* Command integrity (issue 12). Every id the app receives and every id it
+ * sends is watched:
+ *  - a frame on one of the app's own output ids that this node did not send
+ *    (backends never hand a node its own frames: SocketCAN without
+ *    CAN_RAW_RECV_OWN_MSGS, the FDCAN without loopback, the sim bus) is a
+ *    foreign frame: category 0 (the drives may be following it);
+ *  - on an E2E-protected input id, a repeated alive counter with different
+ *    bytes (an identical repeat is CAN's double reception, ignored), or more
+ *    than IG_APP_SEQ_ERRORS_MAX wrong sequences within the last
+ *    IG_APP_SEQ_WINDOW_FRAMES frames of that id, is a second sender. One
+ *    sender on CAN neither reorders nor interleaves its own frames of one id;
+ *    every frame of a second sender costs at least one wrong sequence (its
+ *    own, or the genuine sender's next one), so a second sender at one frame
+ *    per 30 ms is seen by its second frame even at 1 kHz (30 frames apart);
+ *    a single burst of lost frames costs one;
+ *  - a CiA 402 TPDO twice within one SYNC period with different bytes.
+ * Measured-data ids: category 0; command, configuration and reset ids:
+ * category 1 (the measured data still supervise the stop). */
+#define IG_APP_SEQ_WINDOW_FRAMES 32u /* the bits of ig_app_id_guard.err_bits */
+#define IG_APP_SEQ_ERRORS_MAX 1u
+
+/* What an id watched by the app is. */
+typedef enum {
+    IG_APP_ROLE_MEAS = 0,  /* joint states / TPDOs */
+    IG_APP_ROLE_CMD = 1,   /* velocity requests */
+    IG_APP_ROLE_EVENT = 2, /* configuration requests, fault resets */
+    IG_APP_ROLE_OWN_TX = 3, /* an id only this node sends */
+    IG_APP_ROLE_SYNC = 4   /* the CiA 301 SYNC (0 or 1 data byte) */
+} ig_app_id_role;
+
+typedef struct {
+    uint32_t id;
+    uint32_t mask;      /* the filter's mask (a range: DIAG_POINT, CiA 301 heartbeats) */
+    ig_app_id_role role;
+    uint32_t err_bits;  /* bit k: the k-th last frame of this id was a wrong sequence */
+    uint32_t last_hash; /* FNV-1a of the last accepted frame's bytes */
+    bool have_hash;
+    uint32_t last_sync; /* CiA 402 TPDO: SYNC count of the last one (dt by SYNC) */
+    bool have_sync;
+} ig_app_id_guard;
+
 /* Bus the configuration must fit on (checked by ig_app_init against the
  * 70 % load guideline with ig_busload). */
 typedef struct {
@@ -77,6 +118,14 @@ typedef struct {
     uint32_t watchdog_kicks;
     uint32_t stop_output_mismatch; /* read-back differed from the request */
     uint32_t rx_drive_not_ready;   /* CIA402: a TPDO of a drive the supervision does not find ready: not applied */
+    uint32_t rx_foreign_tx;    /* frames on an own output id not sent by this node */
+    uint32_t rx_second_sender; /* second-sender detections on input ids */
+    uint32_t rx_sync;          /* SYNC frames (0 or 1 byte) */
+    uint32_t rx_bad_sync;      /* frames on the SYNC id of another length (also in rx_bad_length) */
+    uint32_t rx_first_used;    /* first frames of an event id used (FAULT_RESET, CONFIG_REQUEST) */
+    uint32_t xcheck_done;      /* CiA 402 velocity-against-position checks performed */
+    uint32_t cycle_breaks;     /* cycles that broke the bound (ig_app_note_tick, clock gap) */
+    uint32_t max_late_us;      /* largest lateness seen (tick or clock gap beyond one period) */
 } ig_app_counters;
 
 /* Everything one app instance is configured with. Fill with
@@ -102,6 +151,19 @@ typedef struct {
     uint8_t e2e_max_delta_counter;     /* 1..14, see ig_e2e.h */
     uint32_t safe_stop_timeout_cycles; /* forced stop: stop output after this at the latest */
     uint32_t watchdog_timeout_ms;      /* > cycle; 0 = do not start the watchdog */
+    /* A cycle that starts more than this after its deadline (tick), or, for
+     * callers that do not report ticks, more than cycle_us + this after the
+     * previous cycle (the HAL clock), breaks the monitor's own cycle: a
+     * latched category-0 fault (IG_MONITOR_FAULT_CYCLE_BREAK). Default
+     * stale_cycles * cycle_us: a monitor later than that acts on inputs it
+     * would itself reject as stale. 0 = not checked. */
+    uint32_t cycle_late_max_us;
+    /* The SYNC id the app receives (CiA 402: the drives' sample instants;
+     * --tick sync: the cycle start). A frame on it with 0 or 1 byte is a
+     * SYNC, any other a malformed frame. Default: CIA402 cia402.sync_id on,
+     * NATIVE off. */
+    bool sync_rx;
+    uint16_t sync_id;
     ig_monitor_config monitor;         /* monitor.robot gives the joint count */
     ig_cia402_config cia402;           /* CIA402 only; n_joints must match the robot */
     ig_cia402_xcheck_limits cia402_xcheck;
@@ -156,6 +218,14 @@ typedef struct {
     uint32_t uptime_ms;     /* heartbeat uptime, saturating */
     uint32_t uptime_rem_us; /* below 1 ms */
     ig_drive_sup drive_sup; /* CIA402: heartbeats, NMT states, statuswords */
+    ig_app_id_guard guard[IG_HAL_MAX_FILTERS]; /* every id received or sent (the filter list) */
+    uint8_t n_guards;
+    uint8_t unwatched_tx;       /* own output ids without a filter slot left (not watched) */
+    uint32_t sync_count;        /* SYNCs received since init */
+    bool tick_noted;            /* the caller reports ticks (ig_app_note_tick) */
+    bool cycle_break_pending;   /* reported to the monitor by the next cycle */
+    bool have_last_cycle_us;
+    uint64_t last_cycle_us;     /* HAL clock at the last cycle (clock-gap check) */
 } ig_app;
 
 
@@ -197,9 +267,17 @@ typedef struct {
 } ig_app_bus_load_result;
 ig_status ig_app_bus_load(const ig_app_config *cfg, ig_app_bus_load_result *r);
 
-/* Record what tick_wait reported (overruns are counted and passed to the
- * monitor as a timing fault input). Optional for lockstep callers. */
+/* Record what tick_wait reported: overruns are counted; a cycle later than
+ * cfg.cycle_late_max_us after its deadline is passed to the monitor as a
+ * cycle break (latched category 0). Callers that never call it (lockstep)
+ * get the same check from the HAL clock between cycles. */
 void ig_app_note_tick(ig_app *app, const ig_hal_tick *tick);
+
+/* The target knows this start is a restart not preceded by a clean stop
+ * (a watchdog or software reset of the MCU, a run marker left behind by a
+ * process that did not exit cleanly): the monitor latches
+ * IG_MONITOR_FAULT_RESTART until a reset at standstill. */
+void ig_app_note_restart(ig_app *app);
 
 /* Run one cycle (see the top of this file). Never fails: every problem
  * ends in a counter and, if safety-relevant, in the monitor's safe stop.

@@ -431,7 +431,15 @@ static ig_status rx_begin(ig_native_rx *rx, const ig_can_frame *f, const void *o
         return IG_E_CRC;
     }
     rx->seen_this_cycle[r] = true;
-    if (!ig_e2e_is_fresh(s)) {
+    /* An event (a fault reset or configuration request: one frame per
+     * operator action) is usable from its first frame: refusing INITIAL
+     * would make the first press do nothing. A replayed request gains
+     * nothing: the monitor acts on either only at standstill with valid
+     * data. Cyclic data keep INITIAL as synchronisation only. */
+    const bool event = (nr->kind == (uint8_t)IG_NATIVE_MSG_FAULT_RESET) ||
+                       (nr->kind == (uint8_t)IG_NATIVE_MSG_CONFIG_REQUEST) ||
+                       (nr->kind == (uint8_t)IG_NATIVE_MSG_CONFIG_REQUEST_FD);
+    if (!ig_e2e_is_fresh(s) && !(event && (s == IG_E2E_INITIAL))) {
         return IG_E_SEQUENCE;
     }
     *row = r;
@@ -471,6 +479,7 @@ ig_status ig_native_encode_status(ig_native_tx *tx, const ig_native_status *m, i
         return IG_E_ARG;
     }
     if ((m->state > 15u) || (m->stop_category > 2u) || (m->payload_status >= (uint8_t)IG_NATIVE_CFG_RESULT_COUNT) ||
+        (m->startup_reason > IG_NATIVE_STARTUP_REASON_MAX) ||
         !index_ok(m->limiting_point, (int32_t)IG_NATIVE_MAX_POINTS - 1) ||
         !index_ok(m->limiting_region, (int32_t)IG_NATIVE_REGIONS - 1)) {
         return IG_E_RANGE;
@@ -489,6 +498,7 @@ ig_status ig_native_encode_status(ig_native_tx *tx, const ig_native_status *m, i
     put_bits(b, 44u, 4u, nibble_of_index(m->limiting_region));
     put_bits(b, 48u, 8u, m->fault_code);
     put_bits(b, 56u, 1u, m->inputs_valid ? 1u : 0u);
+    put_bits(b, 57u, 3u, m->startup_reason);
     put_bits(b, 60u, 4u, m->payload_status);
     return tx_finish(tx, IG_NATIVE_MSG_STATUS, 0u, b, f);
 }
@@ -501,7 +511,7 @@ ig_status ig_native_decode_status(ig_native_rx *rx, const ig_can_frame *f, ig_na
         return st;
     }
     const uint8_t *d = f->data;
-    if ((get_bits(d, 12u, 4u) != 0u) || (get_bits(d, 57u, 3u) != 0u)) {
+    if (get_bits(d, 12u, 4u) != 0u) {
         return IG_E_FORMAT;
     }
     ig_native_status m;
@@ -513,7 +523,8 @@ ig_status ig_native_decode_status(ig_native_rx *rx, const ig_can_frame *f, ig_na
     m.fault_code = (uint8_t)get_bits(d, 48u, 8u);
     m.inputs_valid = get_bits(d, 56u, 1u) != 0u;
     m.payload_status = (uint8_t)get_bits(d, 60u, 4u);
-    if ((m.stop_category > 2u) || (alpha > (uint32_t)ALPHA_RAW_MAX) ||
+    m.startup_reason = (uint8_t)get_bits(d, 57u, 3u);
+    if ((m.stop_category > 2u) || (alpha > (uint32_t)ALPHA_RAW_MAX) || (m.startup_reason > IG_NATIVE_STARTUP_REASON_MAX) ||
         (m.payload_status >= (uint8_t)IG_NATIVE_CFG_RESULT_COUNT) ||
         !index_of_nibble(get_bits(d, 40u, 4u), IG_NATIVE_MAX_POINTS - 1u, &m.limiting_point) ||
         !index_of_nibble(get_bits(d, 44u, 4u), IG_NATIVE_REGIONS - 1u, &m.limiting_region)) {

@@ -56,13 +56,16 @@
  *
  * Decoders: check flags, length, E2E (CRC, counter), reserved bits (must
  * be 0), then every field's range, and write *out only when all passed:
- *   IG_OK           whole message written (E2E OK or OKSOMELOST)
+ *   IG_OK           whole message written (E2E OK or OKSOMELOST; for the
+ *                   event frames FAULT_RESET and CONFIG_REQUEST(_FD) also
+ *                   INITIAL, their first frame: rx->last_e2e tells)
  *   IG_NATIVE_NOT_MINE (= IG_E_UNSUPPORTED)  not a native frame: ignore, don't count
  *   IG_E_FORMAT     wrong length, wrong frame type (FD layout without FD flag),
  *                   reserved bits set, wrong key or protocol version
  *   IG_E_CRC        E2E CRC mismatch or counter 0xF
- *   IG_E_SEQUENCE   E2E REPEATED, WRONGSEQUENCE or INITIAL (first frame after
- *                   init only synchronises; rx->last_e2e tells which)
+ *   IG_E_SEQUENCE   E2E REPEATED, WRONGSEQUENCE or INITIAL of a cyclic frame
+ *                   (its first frame after init only synchronises;
+ *                   rx->last_e2e tells which)
  *   IG_E_RANGE      a field outside its valid range
  *   IG_E_ARG        NULL pointer
  * The E2E receiver state advances for every CRC-valid frame, even when a
@@ -90,6 +93,7 @@
 #define IG_NATIVE_DATA_ID_BASE 0x4000u /* data ID = base + CAN ID */
 
 #define IG_NATIVE_ID_STATUS 0x100u
+#define IG_NATIVE_STARTUP_REASON_MAX 5u /* STATUS StartupReason (bits 57..59) */
 #define IG_NATIVE_ID_VEL_CLAMPED_BASE 0x108u
 #define IG_NATIVE_ID_VEL_CLAMPED_FD 0x10Fu
 #define IG_NATIVE_ID_JOINT_STATE_BASE 0x110u
@@ -185,7 +189,7 @@ typedef struct {
 /* STATUS. Byte 2: state bits 0..3, stop_output bit 4, stop_category bits
  * 5..6, standstill bit 7; bytes 3..4 alpha; byte 5: limiting point bits
  * 0..3, limiting region bits 4..7 (0xF = none); byte 6 fault code; byte 7:
- * inputs_valid bit 0, bits 1..3 reserved 0, payload_status bits 4..7. */
+ * inputs_valid bit 0, bits 1..3 startup_reason, payload_status bits 4..7. */
 typedef struct {
     uint8_t state;          /* 0..15 (the monitor's state id) */
     bool stop_output;       /* stop output asserted */
@@ -197,6 +201,7 @@ typedef struct {
     uint8_t fault_code;     /* the monitor's fault code, 0 none */
     bool inputs_valid;
     uint8_t payload_status; /* 0..3, an ig_native_config_result (= the monitor's payload status) */
+    uint8_t startup_reason; /* 0..5: why START_UP waits (the monitor's ig_monitor_startup_reason), 0 outside it */
 } ig_native_status;
 
 /* DIAG_POINT (classic). byte 1 bits 4..7: the point's limiting region. */

@@ -378,14 +378,12 @@ static void test_config_request_acknowledged(void)
     rq.payload.com_m[2] = 0.05f;
     ig_can_frame f;
     EXPECT_ST(ig_native_encode_config_request(&pl.tx, &rq, false, &f), IG_OK);
-    /* first frame of an id only synchronises the E2E receiver: send two */
-    EXPECT_ST(ig_hal_can_send(&pl.hal, &f), IG_OK);
-    step();
-    IG_CHECK_EQ_U(pl.ack_frames, 0u);
-    EXPECT_ST(ig_native_encode_config_request(&pl.tx, &rq, false, &f), IG_OK);
+    /* the first frame of an event id is usable (issue 12: it used to only
+     * synchronise the E2E receiver, so one request did nothing) */
     EXPECT_ST(ig_hal_can_send(&pl.hal, &f), IG_OK);
     step();
     IG_CHECK_EQ_INT(ig_app_outputs(&app)->payload_status, IG_MONITOR_PAYLOAD_APPLIED);
+    IG_CHECK_EQ_U(ig_app_get_counters(&app)->rx_first_used, 1u);
     /* the plant's receiver also drops the first ack (E2E INITIAL): one more */
     EXPECT_ST(ig_native_encode_config_request(&pl.tx, &rq, false, &f), IG_OK);
     EXPECT_ST(ig_hal_can_send(&pl.hal, &f), IG_OK);

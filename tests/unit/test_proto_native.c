@@ -102,8 +102,17 @@ static void rx_reset(void)
             ig_can_frame f = blank(id, len, fd);
             ig_native_msg m;
             seal(&f);
-            CHECK_ST(ig_native_decode(&g_rx, &f, &m), IG_E_SEQUENCE);
+            const ig_status st = ig_native_decode(&g_rx, &f, &m);
             IG_CHECK_EQ_INT(g_rx.last_e2e, IG_E2E_INITIAL);
+            /* an event id's first frame is decoded (and here, all zero,
+             * refused on its content: FAULT_RESET key, ...); a cyclic id's
+             * only synchronises (issue 12) */
+            const bool event = (id == 0x150u) || (id == 0x158u) || (id == 0x160u);
+            if (event) {
+                IG_CHECK(st != IG_E_SEQUENCE);
+            } else {
+                CHECK_ST(st, IG_E_SEQUENCE);
+            }
         }
     }
 }
@@ -600,7 +609,7 @@ static void test_status(void)
     rx_reset();
     ig_native_tx tx;
     ig_native_tx_init(&tx);
-    ig_native_status s = {1, true, 2, false, 0.73219f, 2, 3, 17, true, 1};
+    ig_native_status s = {1, true, 2, false, 0.73219f, 2, 3, 17, true, 1, 0};
     ig_can_frame f;
     CHECK_ST(ig_native_encode_status(&tx, &s, &f), IG_OK);
     IG_CHECK_EQ_U(f.id, 0x100u);
@@ -655,6 +664,16 @@ static void test_status(void)
     b = s;
     b.payload_status = 4;
     CHECK_ST(ig_native_encode_status(&tx, &b, &f), IG_E_RANGE);
+    /* StartupReason (bits 57..59, issue 12): 0..5 round-trip, 6 refused */
+    b = s;
+    b.startup_reason = 3;
+    CHECK_ST(ig_native_encode_status(&tx, &b, &f), IG_OK);
+    IG_CHECK_EQ_INT(rbits(f.data, 57, 3, 0), 3);
+    reseal(&f);
+    CHECK_ST(dec(&f, &out), IG_OK);
+    IG_CHECK_EQ_U(out.status.startup_reason, 3u);
+    b.startup_reason = 6;
+    CHECK_ST(ig_native_encode_status(&tx, &b, &f), IG_E_RANGE);
     /* decoder ranges: alpha 10000 ok, 10001 not; category 3; point 4..14; region 4; payload 4; reserved */
     struct {
         int start, n;
@@ -663,7 +682,8 @@ static void test_status(void)
     } cases[] = {
         {24, 16, 10000, IG_OK},  {24, 16, 9999, IG_OK},   {24, 16, 10001, IG_E_RANGE}, {21, 2, 3, IG_E_RANGE},
         {40, 4, 3, IG_OK},       {40, 4, 4, IG_E_RANGE},  {40, 4, 14, IG_E_RANGE},     {44, 4, 4, IG_E_RANGE},
-        {60, 4, 3, IG_OK},       {60, 4, 4, IG_E_RANGE},  {57, 1, 1, IG_E_FORMAT},     {12, 4, 1, IG_E_FORMAT},
+        {60, 4, 3, IG_OK},       {60, 4, 4, IG_E_RANGE},  {57, 3, 5, IG_OK},           {57, 3, 6, IG_E_RANGE},
+        {12, 4, 1, IG_E_FORMAT},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         ig_can_frame g = blank(0x100u, 8, false);
