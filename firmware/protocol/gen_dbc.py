@@ -47,7 +47,8 @@ add(0x100, "Status", 8, False, "Monitor", "Monitor status every cycle. LimitingP
     ("StopCategory", 21, 2, U, 1, 0, 0, 2, ""), ("Standstill", 23, 1, U, 1, 0, 0, 1, ""),
     ("Alpha", 24, 16, U, 0.0001, 0, 0, 1, ""), ("LimitingPoint", 40, 4, U, 1, 0, 0, 15, ""),
     ("LimitingRegion", 44, 4, U, 1, 0, 0, 15, ""), ("FaultCode", 48, 8, U, 1, 0, 0, 255, ""),
-    ("InputsValid", 56, 1, U, 1, 0, 0, 1, ""), ("PayloadStatus", 60, 4, U, 1, 0, 0, 3, "")])
+    ("InputsValid", 56, 1, U, 1, 0, 0, 1, ""), ("WaitReason", 57, 3, U, 1, 0, 0, 5, ""),
+    ("PayloadStatus", 60, 4, U, 1, 0, 0, 3, "")])
 
 
 def vel_group(base, name, sender, comment):

@@ -138,6 +138,40 @@ static void test_wrapper_logs_in_and_out(void)
     IG_CHECK(a->stop_asserted);
 }
 
+/* A frame received before the monitor's last send but read after it keeps
+ * the log monotonic (issue 12: timestamps went backwards 1-60 times per
+ * log): it is written with the previous line's time. */
+static void test_timestamps_never_go_backwards(void)
+{
+    static ig_sim_bus bus;
+    ig_sim_bus_init(&bus, 0, 5000000);
+    ig_sim_node *a = ig_sim_bus_add_node(&bus), *b = ig_sim_bus_add_node(&bus);
+    ig_hal ha = ig_sim_node_hal(a), hb = ig_sim_node_hal(b);
+    FILE *fp = tmpfile();
+    IG_CHECK(fp != NULL);
+    if (fp == NULL) {
+        return;
+    }
+    static ig_canlog log;
+    ig_hal lh = ig_canlog_wrap(&log, &ha, fp, "vcan0", 1000000000);
+    ig_can_frame in = mk(0x110, 0, "01"), out = mk(0x108, 0, "AA"), r;
+    EXPECT_ST(ig_hal_can_send(&hb, &in), IG_OK);
+    ig_sim_bus_advance(&bus, 250);            /* received at 5.000000 s */
+    EXPECT_ST(ig_hal_can_send(&lh, &out), IG_OK); /* sent (logged) at 5.000250 s */
+    EXPECT_ST(ig_hal_can_receive(&lh, &r), IG_OK); /* read after the send */
+    IG_CHECK_EQ_U(r.rx_time_us, 5000000u);
+    IG_CHECK_EQ_U(log.lines, 2u);
+    IG_CHECK_EQ_U(log.clamped_lines, 1u);
+    fflush(fp);
+    rewind(fp);
+    char l1[256] = "", l2[256] = "";
+    IG_CHECK(fgets(l1, sizeof l1, fp) != NULL);
+    IG_CHECK(fgets(l2, sizeof l2, fp) != NULL);
+    IG_CHECK_STR(l1, "(0000001005.000250) vcan0 108#AA\n");
+    IG_CHECK_STR(l2, "(0000001005.000250) vcan0 110#01\n");
+    fclose(fp);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -145,5 +179,6 @@ int main(int argc, char **argv)
     IG_RUN(test_fd_rtr_error_notation);
     IG_RUN(test_six_decimals_for_all_times);
     IG_RUN(test_wrapper_logs_in_and_out);
+    IG_RUN(test_timestamps_never_go_backwards);
     return ig_test_finish();
 }

@@ -144,13 +144,15 @@ static void test_one_cycle_per_start_frame(void)
     IG_CHECK_EQ_U(t.missed, 0u);
     uint32_t ids[8];
     size_t n = drain(ids, 8);
-    IG_CHECK_EQ_U(n, 2u); /* the start frame is consumed, not delivered */
+    IG_CHECK_EQ_U(n, 3u); /* the start frame is the cycle's last frame (the log sees it) */
     IG_CHECK_EQ_U(ids[0], 0x12Fu);
     IG_CHECK_EQ_U(ids[1], 0x11Fu);
+    IG_CHECK_EQ_U(ids[2], 0x080u);
     /* a cycle whose start frame comes in a later read */
     { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
     IG_CHECK_EQ_U(t.deadline_us, 22u);
-    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 2u); }
+    IG_CHECK_EQ_U(t.woke_us, 22u); /* received while waiting: not late */
+    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 3u); }
     IG_CHECK_EQ_U(g_ts.cycles, 2u);
     IG_CHECK_EQ_U(g_ts.timeouts, 0u);
 }
@@ -164,19 +166,53 @@ static void test_backlog_is_one_cycle_each(void)
     ig_hal_tick t;
     uint32_t ids[8];
     { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
-    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 1u); }
+    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 2u); }
     unsigned calls = sc.recv_calls;
     { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
     IG_CHECK_EQ_U(sc.recv_calls, calls); /* served from the buffer, no read */
     IG_CHECK_EQ_U(t.deadline_us, 5u);
-    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 2u); }
+    /* its start frame was already waiting: late by the time since (the clock, 1000) */
+    IG_CHECK_EQ_U(t.woke_us, 1000u);
+    IG_CHECK_EQ_U(g_ts.backlog_cycles, 1u);
+    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 3u); }
     IG_CHECK_EQ_U(ids[1], 0x12Fu);
     /* the third cycle's frame stays buffered until its start arrives */
     ig_can_frame c[1] = {fr(0x080, 9)};
     add_step(c, 1);
     { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
-    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 1u); }
+    { const size_t n_ = drain(ids, 8); IG_CHECK_EQ_U(n_, 2u); }
     IG_CHECK_EQ_U(ids[0], 0x11Fu);
+}
+
+/* Only a 0- or 1-byte classic frame on the start id is a SYNC (CiA 301);
+ * others on that id are passed on as frames of the cycle (the app counts
+ * them as malformed), and a start frame left unread is no second start. */
+static void test_only_short_frames_start_a_cycle(void)
+{
+    setup();
+    ig_can_frame bad = fr(0x080, 1);
+    bad.len = 2;
+    ig_can_frame fd = fr(0x080, 2);
+    fd.flags = IG_CAN_FLAG_FD;
+    ig_can_frame zero = fr(0x080, 3);
+    zero.len = 0;
+    ig_can_frame a[4] = {bad, fr(0x11F, 2), fd, zero};
+    add_step(a, 4);
+    ig_can_frame b[1] = {fr(0x080, 9)};
+    add_step(b, 1);
+    ig_hal_tick t;
+    { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
+    IG_CHECK_EQ_U(t.deadline_us, 3u); /* the 0-byte SYNC, not the 2-byte frame */
+    ig_can_frame f;
+    unsigned n = 0;
+    while (ig_hal_can_receive(&g_hal, &f) == IG_OK && n < 8) {
+        IG_CHECK_EQ_U(f.reserved, 0u); /* the source's mark does not leak */
+        n++;
+    }
+    IG_CHECK_EQ_U(n, 4u);
+    { const ig_status r_ = ig_hal_tick_wait(&g_hal, &t); IG_CHECK_EQ_INT(r_, IG_OK); }
+    IG_CHECK_EQ_U(t.deadline_us, 9u);
+    IG_CHECK_EQ_U(g_ts.cycles, 2u);
 }
 
 static void test_sends_are_batched(void)
@@ -231,7 +267,9 @@ static void test_lost_sync_falls_back_to_own_timer(void)
     IG_CHECK(!g_ts.fallback);
     IG_CHECK_EQ_U(t.deadline_us, 101u);
     uint32_t ids[4];
-    { const size_t n_ = drain(ids, 4); IG_CHECK_EQ_U(n_, 1u); }
+    /* not drained in between: the first cycle's start frame, 0x11F, this start frame */
+    { const size_t n_ = drain(ids, 4); IG_CHECK_EQ_U(n_, 3u); }
+    IG_CHECK_EQ_U(ids[2], 0x080u);
 }
 
 static void test_frames_without_start_do_not_extend_the_bound(void)
@@ -300,6 +338,7 @@ int main(int argc, char **argv)
     ig_test_init(argc, argv);
     IG_RUN(test_one_cycle_per_start_frame);
     IG_RUN(test_backlog_is_one_cycle_each);
+    IG_RUN(test_only_short_frames_start_a_cycle);
     IG_RUN(test_sends_are_batched);
     IG_RUN(test_lost_sync_falls_back_to_own_timer);
     IG_RUN(test_frames_without_start_do_not_extend_the_bound);

@@ -3,8 +3,9 @@
  * the DBC is generated from the code's definitions, not typed by hand:
  *  - value tables: the monitor's fault codes and state names
  *    (ig_monitor_fault_name / ig_monitor_state_name over their ranges), the
- *    stop categories, body regions, limiting points, payload status and
- *    configuration result, the CiA 301 NMT states;
+ *    stop categories, body regions, limiting points, payload status, why
+ *    START_UP waits (ig_monitor_startup_reason_name), configuration result,
+ *    the CiA 301 NMT states;
  *  - cycle times in ms at the default rate (ig_app_config_default at the
  *    binary's default --rate): the cycle, diagnostics, heartbeat, and the
  *    drives' producer heartbeat time of the gateway defaults.
@@ -81,6 +82,11 @@ int main(int argc, char **argv)
     pair(&first, IG_MONITOR_PAYLOAD_APPLIED, "applied");
     pair(&first, IG_MONITOR_PAYLOAD_REFUSED_MOVING, "refused_moving");
     pair(&first, IG_MONITOR_PAYLOAD_REFUSED_RANGE, "refused_range");
+    printf("],\n\"WaitReason\": [");
+    first = 1;
+    for (unsigned w = 0; w <= IG_NATIVE_STARTUP_REASON_MAX; w++) {
+        pair(&first, w, ig_monitor_startup_reason_name((ig_monitor_startup_reason)w));
+    }
     printf("],\n\"ConfigResult\": [");
     first = 1;
     pair(&first, IG_NATIVE_CFG_NONE, "none");

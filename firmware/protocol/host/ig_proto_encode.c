@@ -119,6 +119,7 @@ static void gen_status(unsigned n)
         s.fault_code = (uint8_t)rnd();
         s.inputs_valid = rnd() & 1u;
         s.payload_status = (uint8_t)(rnd() % 4u);
+        s.startup_reason = (uint8_t)(rnd() % 6u);
         ig_can_frame f;
         ig_native_msg m;
         check(ig_native_encode_status(&g_tx, &s, &f), "status");
@@ -135,6 +136,7 @@ static void gen_status(unsigned n)
         ev("FaultCode", d->fault_code);
         ev("InputsValid", d->inputs_valid);
         ev("PayloadStatus", d->payload_status);
+        ev("WaitReason", d->startup_reason);
         exp_end();
     }
 }

@@ -58,6 +58,11 @@ size_t ig_canlog_format(char *buf, size_t buf_len, uint64_t realtime_us, const c
 static void log_frame(ig_canlog *log, const ig_can_frame *f, uint64_t mono_us)
 {
     char line[IG_CANLOG_LINE_MAX];
+    if (mono_us < log->last_mono_us) {
+        mono_us = log->last_mono_us; /* never backwards (see the header) */
+        log->clamped_lines++;
+    }
+    log->last_mono_us = mono_us;
     const int64_t rt = (int64_t)mono_us + log->realtime_offset_us;
     const size_t n = ig_canlog_format(line, sizeof line, (rt > 0) ? (uint64_t)rt : 0u, log->iface, f);
     if ((n == 0u) || (fwrite(line, 1u, n, log->fp) != n)) {

@@ -11,9 +11,14 @@
  *    (BRS = 1, ESI = 2); error frames with the CAN_ERR_FLAG id
  *    2000xxxx#<8 bytes>.
  * Times are wall-clock (CLOCK_REALTIME) microseconds: received frames
- * carry their kernel timestamp, sent frames the time the send returned,
- * both mapped from the monotonic HAL clock with one offset taken at
- * start-up, so the order of the lines is the order on the monotonic clock.
+ * carry their kernel timestamp (SO_TIMESTAMP), sent frames the time the
+ * send returned, both on the monotonic HAL clock (CLOCK_MONOTONIC) and
+ * mapped to wall-clock with one offset taken at start-up. Lines are written
+ * in the order the monitor handled the frames; a frame whose time is
+ * earlier than the previous line's (a frame received before the previous
+ * cycle's send but read after it) is written with the previous line's
+ * time, so the timestamps never decrease (clamped_lines counts these).
+ * Every frame the monitor receives is logged, the SYNC included.
  *
  * ig_canlog_wrap() makes a HAL that forwards every op to an inner HAL and
  * logs each frame received (data and error frames) and each frame sent
@@ -41,6 +46,8 @@ typedef struct {
     int64_t realtime_offset_us; /* realtime = monotonic + offset */
     uint64_t lines;
     uint64_t write_errors;
+    uint64_t last_mono_us;  /* time of the last line (monotonic) */
+    uint64_t clamped_lines; /* lines written with the previous line's time */
     ig_hal_ops ops;
 } ig_canlog;
 

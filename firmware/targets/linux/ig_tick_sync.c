@@ -11,6 +11,11 @@
 #include <sys/time.h>
 #include <time.h>
 
+static uint64_t ig_max_u64(uint64_t a, uint64_t b)
+{
+    return (a > b) ? a : b;
+}
+
 /* ---- the HAL ops ----------------------------------------------------- */
 
 static ig_status ts_can_send(void *ctx, const ig_can_frame *f)
@@ -37,6 +42,7 @@ static ig_status ts_can_receive(void *ctx, ig_can_frame *f)
         return IG_E_EMPTY;
     }
     *f = s->rx[s->rx_rd++];
+    f->reserved = 0u; /* the start-frame mark is this source's own */
     return IG_OK;
 }
 
@@ -111,17 +117,25 @@ void ig_tick_sync_flush(ig_tick_sync *s)
     }
 }
 
+/* Marks a start frame already used (ig_can_frame.reserved, cleared when
+ * handed out), so a cycle's start frame left unread is not a second start. */
+#define START_USED 0xA5u
+
 /* Frames [from, rx_n): error frames update the bus state; the first start
- * frame ends the cycle (it is removed from the buffer). True if found. */
+ * frame ends the cycle. A start frame is a classic 11-bit data frame on
+ * start_id with 0 or 1 data byte (CiA 301 SYNC); any other frame on that id
+ * is handed to the application like any frame (which counts it as
+ * malformed). The start frame stays the cycle's last frame, so the
+ * application (and the log) see it. True if found. */
 static bool scan_for_start(ig_tick_sync *s, size_t from, uint64_t *start_time_us)
 {
     for (size_t i = from; i < s->rx_n; i++) {
-        const ig_can_frame *f = &s->rx[i];
-        if ((f->flags & (IG_CAN_FLAG_ERR | IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR)) == 0u && f->id == s->start_id) {
+        ig_can_frame *f = &s->rx[i];
+        if (((f->flags & (IG_CAN_FLAG_ERR | IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR | IG_CAN_FLAG_FD)) == 0u) &&
+            (f->id == s->start_id) && (f->len <= 1u) && (f->reserved != START_USED)) {
             *start_time_us = f->rx_time_us;
-            memmove(&s->rx[i], &s->rx[i + 1u], (s->rx_n - i - 1u) * sizeof s->rx[0]);
-            s->rx_n--;
-            s->rx_end = i;
+            f->reserved = START_USED;
+            s->rx_end = i + 1u;
             return true;
         }
     }
@@ -159,6 +173,7 @@ static ig_status ts_tick_wait(void *ctx, ig_hal_tick *tick)
     memset(tick, 0, sizeof *tick);
     uint64_t t_start = 0;
     bool found = scan_for_start(s, 0u, &t_start); /* a backlog: the next cycle is already here */
+    const bool backlog = found;
     /* bounded: each pass finds the start, fills the buffer or times out;
      * frames without a start frame cost one clock read */
     for (uint32_t pass = 0u; !found && pass < 100000u; pass++) {
@@ -201,7 +216,13 @@ static ig_status ts_tick_wait(void *ctx, ig_hal_tick *tick)
     s->cycles++;
     s->last_start_us = t_start;
     tick->deadline_us = t_start;
-    tick->woke_us = t_start;
+    /* a start frame that was already waiting: this cycle is late by the time
+     * since it arrived (one clock read, only then; a start frame received
+     * while waiting has just arrived) */
+    tick->woke_us = backlog ? ig_max_u64(s->io.now_us(s->io.ctx), t_start) : t_start;
+    if (backlog) {
+        s->backlog_cycles++;
+    }
     tick->overruns_total = s->timeouts;
     return IG_OK;
 }

@@ -14,9 +14,17 @@
  * Linux HAL) except:
  *  - tick_wait: first sends the frames queued by can_send in this cycle
  *    with one sendmmsg, then blocks (recvmmsg, MSG_WAITFORONE) until a
- *    cycle-start frame is received; every frame received before it belongs
- *    to the cycle, the start frame itself is consumed here. The tick's
- *    deadline_us and woke_us are the start frame's kernel receive time.
+ *    cycle-start frame is received: a classic 11-bit data frame on the
+ *    start id with 0 or 1 data byte (CiA 301 SYNC; a frame of another
+ *    length on that id is no start, it is handed to the application, which
+ *    counts it as malformed). Every frame received before it belongs to the
+ *    cycle; the start frame is the cycle's last frame (the application and
+ *    --log see it). The tick's deadline_us is the start frame's kernel
+ *    receive time; woke_us the same, except when the start frame was
+ *    already waiting in the buffer (the monitor is behind: a stall, a
+ *    backlog), then the clock at that moment, so the application sees the
+ *    lateness (ig_app_note_tick -> cycle break beyond
+ *    IG_TICK_SYNC_LATE_MAX_US).
  *  - watchdog on the cycle start: if no start frame arrives for timeout_us
  *    (real time), the source falls back to its own timer: it returns a
  *    tick every period_us (missed = 1 on the first one), so the monitor's
@@ -46,6 +54,15 @@
 #define IG_TICK_SYNC_RX_MAX 512u
 #define IG_TICK_SYNC_TX_MAX 32u
 #define IG_TICK_SYNC_ID_DEFAULT 0x080u
+/* Cycle-break bound with bus-synchronous pacing (the app's
+ * cycle_late_max_us): real time is not the cycle's time here (the time
+ * master waits for each answer; UML costs 100-350 us per system call), so
+ * lateness is judged only for a start frame already waiting when the
+ * monitor came for it; the master sends the next one only after the answer
+ * or its answer timeout, so a waiting start frame means the monitor fell
+ * behind. 50 ms: far above UML's scheduling hiccups, a quarter of the
+ * 200 ms stall of fault_stall_monitor.scn. */
+#define IG_TICK_SYNC_LATE_MAX_US 50000u
 
 /* Socket operations. recv: up to cap frames; timeout_us > 0 blocks until
  * at least one frame or the timeout (returns 0 then); rx_time_us on the
@@ -83,6 +100,7 @@ typedef struct {
     uint32_t timeouts;      /* times the fallback was entered */
     uint32_t fallback_ticks;
     uint32_t tx_lost;       /* queued frames the socket did not take */
+    uint32_t backlog_cycles; /* cycles whose start frame was already waiting */
 } ig_tick_sync;
 
 /* Prepares s over inner (the HAL the application would use) and io.

@@ -3,13 +3,20 @@
  *   impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402]
  *               [--config FILE] [--log FILE] [--quiet] [--cycles N]
  *               [--tick timer|sync] [--tick-timeout-ms N] [--sync-id HEX]
+ *               [--run-marker FILE]
  *
  * --tick timer (default): one cycle per timer tick at --rate.
  * --tick sync: one cycle per received cycle-start frame (--sync-id, default
  * 0x080, the CiA 301 SYNC) from the time master; no cycle start for
  * --tick-timeout-ms (default 1000) of real time = lost data: the monitor
  * falls back to its timer and its own rules end in the safe stop
- * (firmware/targets/linux/ig_tick_sync.h, docs/simulator.md).
+ * (firmware/targets/linux/ig_tick_sync.h, docs/simulator.md). The SYNC is
+ * passed on to the monitor (0 or 1 byte; --log shows it) and the cycle-break
+ * bound becomes IG_TICK_SYNC_LATE_MAX_US.
+ * --run-marker FILE: FILE exists while the monitor runs and is removed after
+ * a clean safe stop (exit 0); found at start-up, the previous run ended
+ * otherwise (crash, kill, power loss of the host), and the monitor starts
+ * latched in FAULT (restart) until a reset at standstill.
  *
  * Exit status: 0 after a safe stop (signal or --cycles), 1 on a runtime
  * failure (the stop output is asserted first), 2 for bad arguments, an
@@ -41,7 +48,7 @@ static void usage(FILE *fp)
 {
     fprintf(fp, "usage: impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402] [--config FILE]\n"
                 "                   [--log FILE] [--quiet] [--cycles N] [--tick timer|sync] [--tick-timeout-ms N]\n"
-                "                   [--sync-id HEX]\n"
+                "                   [--sync-id HEX] [--run-marker FILE]\n"
                 "  --can IFACE           SocketCAN interface (can0, vcan0)\n"
                 "  --robot R             shipped robot description (panda, iiwa14, ur5e, ...)\n"
                 "  --rate HZ             cycle rate, 10..4000 Hz (default 1000)\n"
@@ -53,6 +60,8 @@ static void usage(FILE *fp)
                 "  --tick timer|sync     cycle per timer tick (default) or per received SYNC\n"
                 "  --tick-timeout-ms N   --tick sync: timer fallback after N ms without SYNC, 1..60000\n"
                 "  --sync-id HEX         --tick sync: the cycle-start id, 0..7FF (default 080)\n"
+                "  --run-marker FILE     exists while running, removed after a clean stop; found at start:\n"
+                "                        FAULT (restart) until a reset at standstill\n"
                 "  --help, -h            this text\n"
                 "Numbers are decimal (the ids hex); each option at most once.\n");
 }
@@ -80,11 +89,13 @@ static void print_status(const ig_app *app, double t_s, uint32_t overruns)
     const ig_monitor_outputs *o = ig_app_outputs(app);
     const ig_app_counters *c = ig_app_get_counters(app);
     printf("t=%.1fs state=%s alpha=%.3f limit=p%d/%s fault=%s stop=%d rx=%u tx=%u bad_crc=%u bad_seq=%u bad_len=%u "
-           "range=%u overflow=%u tx_full=%u bus_off=%u err_frames=%u overruns=%u\n",
+           "range=%u overflow=%u tx_full=%u bus_off=%u err_frames=%u overruns=%u second_sender=%u foreign=%u "
+           "sync=%u bad_sync=%u cycle_breaks=%u wait=%s\n",
            t_s, ig_monitor_state_name(o->state), (double)o->alpha, (int)o->limiting_point, region_name(o->limiting_region),
            ig_monitor_fault_name(o->fault), ig_app_stop_asserted(app) ? 1 : 0, c->rx_frames, c->tx_frames, c->rx_bad_crc,
            c->rx_bad_sequence, c->rx_bad_length, c->rx_out_of_range, c->rx_overflows, c->tx_full, c->bus_off_events,
-           c->rx_error_frames, overruns);
+           c->rx_error_frames, overruns, c->rx_second_sender, c->rx_foreign_tx, c->rx_sync, c->rx_bad_sync,
+           c->cycle_breaks, ig_monitor_startup_reason_name(o->startup_reason));
     (void)fflush(stdout);
 }
 
@@ -99,6 +110,7 @@ static ig_tick_sync_socket g_sync_sk;
 int main(int argc, char **argv)
 {
     const char *iface = NULL, *robot_name = NULL, *config_path = NULL, *log_path = NULL, *profile_name = "native";
+    const char *run_marker = NULL;
     uint32_t rate_hz = 1000u, max_cycles = 0u;
     bool quiet = false;
     bool tick_sync = false;
@@ -124,6 +136,8 @@ int main(int argc, char **argv)
             config_path = argv[++i];
         } else if ((strcmp(a, "--log") == 0) && has_val) {
             log_path = argv[++i];
+        } else if ((strcmp(a, "--run-marker") == 0) && has_val) {
+            run_marker = argv[++i];
         } else if ((strcmp(a, "--profile") == 0) && has_val) {
             profile_name = argv[++i];
         } else if ((strcmp(a, "--rate") == 0) && has_val) {
@@ -233,6 +247,13 @@ int main(int argc, char **argv)
         const ig_tick_sync_io io = ig_tick_sync_socket_io(&g_sync_sk, g_lx.fd, ig_hal_linux_realtime_offset_us());
         (void)ig_tick_sync_init(&g_sync, &lx_hal, &io, sync_id, tick_timeout_ms * 1000u);
         hal = ig_tick_sync_hal(&g_sync);
+        /* the monitor sees the SYNC (and counts malformed ones); lateness
+         * is judged by the bus-synchronous rule */
+        g_settings.app.sync_rx = true;
+        g_settings.app.sync_id = (uint16_t)sync_id;
+        if (g_settings.app.cycle_late_max_us < IG_TICK_SYNC_LATE_MAX_US) {
+            g_settings.app.cycle_late_max_us = IG_TICK_SYNC_LATE_MAX_US;
+        }
     }
     const ig_hal base_hal = hal;
     FILE *log_fp = NULL;
@@ -284,6 +305,22 @@ int main(int argc, char **argv)
             (void)fclose(log_fp);
         }
         return fail2(err);
+    }
+    if (run_marker != NULL) {
+        FILE *mk = fopen(run_marker, "r");
+        if (mk != NULL) {
+            (void)fclose(mk);
+            ig_app_note_restart(&g_app); /* the last run did not end cleanly */
+            if (!quiet) {
+                fprintf(stderr, "impactguard: %s exists: restart after an unclean end, FAULT (restart) until a reset "
+                                "at standstill\n",
+                        run_marker);
+            }
+        }
+        mk = fopen(run_marker, "w");
+        if (mk != NULL) {
+            (void)fclose(mk);
+        }
     }
     const uint32_t warn = ig_hal_linux_warnings(&g_lx);
     if ((warn != 0u) && !quiet) {
@@ -364,5 +401,8 @@ int main(int argc, char **argv)
         (void)fclose(log_fp);
     }
     ig_hal_linux_close(&g_lx, true);
+    if ((run_marker != NULL) && (exit_code == 0)) {
+        (void)remove(run_marker); /* a clean end: the next start is a fresh one */
+    }
     return exit_code;
 }
