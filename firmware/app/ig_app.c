@@ -181,29 +181,25 @@ static bool build_filters(ig_app *app, const ig_app_config *cfg, uint8_t n_joint
     if (cfg->sync_rx) {
         ok = add_id(app, f, cfg->sync_id, sff, IG_APP_ROLE_SYNC) && ok;
     }
-    /* own output ids: the command first (the drives follow it) */
+    /* own output ids: the command first (the drives follow it); every
+     * native id only the monitor sends, whichever the bus mode (a drive
+     * decoder may accept either kind) */
     if (cfg->profile == IG_APP_PROFILE_CIA402) {
         for (uint8_t j = 0u; (j < n_joints) && !cfg->cia402_gateway; j++) {
             add_own_tx(app, f, cfg->cia402.joint[j].rpdo_id, sff);
         }
-    } else if (cfg->bus.fd) {
-        add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_FD, sff);
-    } else {
-        for (uint8_t g = 0u; g < n_groups; g++) {
-            add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_BASE + g, sff);
-        }
     }
+    for (uint8_t g = 0u; g < n_groups; g++) {
+        add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_BASE + g, sff);
+    }
+    add_own_tx(app, f, IG_NATIVE_ID_VEL_CLAMPED_FD, sff);
     add_own_tx(app, f, IG_NATIVE_ID_STATUS, sff);
     add_own_tx(app, f, IG_NATIVE_ID_HEARTBEAT_BASE, sff);
     add_own_tx(app, f, IG_NATIVE_ID_CONFIG_ACK, sff);
-    if (cfg->bus.fd) {
-        add_own_tx(app, f, IG_NATIVE_ID_CONFIG_ACK_FD, sff);
-        add_own_tx(app, f, IG_NATIVE_ID_DIAG_FD, sff);
-    } else {
-        /* DIAG_POINT 0x140..0x143 in one filter */
-        add_own_tx(app, f, IG_NATIVE_ID_DIAG_POINT_BASE, 0x7FCu);
-        add_own_tx(app, f, IG_NATIVE_ID_DIAG_FORCES, sff);
-    }
+    add_own_tx(app, f, IG_NATIVE_ID_CONFIG_ACK_FD, sff);
+    add_own_tx(app, f, IG_NATIVE_ID_DIAG_POINT_BASE, 0x7FCu); /* DIAG_POINT 0x140..0x143 in one filter */
+    add_own_tx(app, f, IG_NATIVE_ID_DIAG_FORCES, sff);
+    add_own_tx(app, f, IG_NATIVE_ID_DIAG_FD, sff);
     return ok;
 }
 
@@ -501,6 +497,34 @@ static void apply_vel_group(ig_app *app, const ig_native_vel_group *g)
     }
 }
 
+/* One value with two native frame kinds (classic per joint/group and FD
+ * for all joints): a correct sender uses one. Both accepted within
+ * stale_cycles of each other means two senders. which: 0 measured data,
+ * 1 command; fd: the kind just accepted. */
+static void note_source(ig_app *app, uint8_t which, bool fd)
+{
+    ig_app_source *src = &app->source[which];
+    const uint32_t win = (uint32_t)app->cfg->monitor.stale_cycles;
+    if (fd) {
+        src->fd_cycle = app->cycle;
+        src->have_fd = true;
+    } else {
+        src->classic_cycle = app->cycle;
+        src->have_classic = true;
+    }
+    if (src->have_fd && src->have_classic) {
+        const uint32_t d = fd ? (app->cycle - src->classic_cycle) : (app->cycle - src->fd_cycle);
+        if (d <= win) {
+            app->counters.rx_second_sender++;
+            if (which == 0u) {
+                app->in.meas_second_sender = true;
+            } else {
+                app->in.cmd_second_sender = true;
+            }
+        }
+    }
+}
+
 static void handle_native(ig_app *app, const ig_can_frame *f)
 {
     ig_native_msg m;
@@ -515,6 +539,7 @@ static void handle_native(ig_app *app, const ig_can_frame *f)
     }
     switch (m.kind) {
     case IG_NATIVE_MSG_JOINT_STATE:
+        note_source(app, 0u, false);
         if ((app->cfg->profile == IG_APP_PROFILE_NATIVE) && (m.joint_state.joint < app->n_joints)) {
             app->in.q_rad[m.joint_state.joint] = m.joint_state.q_rad;
             app->in.dq_rad_s[m.joint_state.joint] = m.joint_state.dq_rad_s;
@@ -524,6 +549,7 @@ static void handle_native(ig_app *app, const ig_can_frame *f)
         }
         break;
     case IG_NATIVE_MSG_JOINT_STATES_FD:
+        note_source(app, 0u, true);
         if ((app->cfg->profile == IG_APP_PROFILE_NATIVE) && (m.joint_states.n_joints == app->n_joints)) {
             for (uint8_t j = 0u; j < app->n_joints; j++) {
                 app->in.q_rad[j] = m.joint_states.q_rad[j];
@@ -535,11 +561,13 @@ static void handle_native(ig_app *app, const ig_can_frame *f)
         }
         break;
     case IG_NATIVE_MSG_VEL_REQUEST:
+        note_source(app, 1u, false);
         if (!app->forced_stop) {
             apply_vel_group(app, &m.vel_group);
         }
         break;
     case IG_NATIVE_MSG_VEL_REQUEST_FD:
+        note_source(app, 1u, true);
         if (m.vel_all.n_joints != app->n_joints) {
             app->counters.rx_out_of_range++;
         } else if (!app->forced_stop) {

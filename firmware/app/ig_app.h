@@ -64,7 +64,9 @@ typedef enum { IG_APP_PROFILE_NATIVE = 0, IG_APP_PROFILE_CIA402 = 1 } ig_app_pro
  *    own, or the genuine sender's next one), so a second sender at one frame
  *    per 30 ms is seen by its second frame even at 1 kHz (30 frames apart);
  *    a single burst of lost frames costs one;
- *  - a CiA 402 TPDO twice within one SYNC period with different bytes.
+ *  - a CiA 402 TPDO twice within one SYNC period with different bytes;
+ *  - joint states or velocity requests accepted both as classic and as FD
+ *    frames within stale_cycles of each other (one sender uses one kind).
  * Measured-data ids: category 0; command, configuration and reset ids:
  * category 1 (the measured data still supervise the stop). */
 #define IG_APP_SEQ_WINDOW_FRAMES 32u /* the bits of ig_app_id_guard.err_bits */
@@ -78,6 +80,15 @@ typedef enum {
     IG_APP_ROLE_OWN_TX = 3, /* an id only this node sends */
     IG_APP_ROLE_SYNC = 4   /* the CiA 301 SYNC (0 or 1 data byte) */
 } ig_app_id_role;
+
+/* When a value's classic and FD kinds were last accepted (two senders if
+ * both within stale_cycles). */
+typedef struct {
+    uint32_t classic_cycle;
+    uint32_t fd_cycle;
+    bool have_classic;
+    bool have_fd;
+} ig_app_source;
 
 typedef struct {
     uint32_t id;
@@ -221,6 +232,7 @@ typedef struct {
     ig_app_id_guard guard[IG_HAL_MAX_FILTERS]; /* every id received or sent (the filter list) */
     uint8_t n_guards;
     uint8_t unwatched_tx;       /* own output ids without a filter slot left (not watched) */
+    ig_app_source source[2];    /* [0] joint states, [1] velocity requests */
     uint32_t sync_count;        /* SYNCs received since init */
     bool tick_noted;            /* the caller reports ticks (ig_app_note_tick) */
     bool cycle_break_pending;   /* reported to the monitor by the next cycle */

@@ -307,6 +307,59 @@ static void test_own_frames_and_duplicates_are_not_foreign(void)
     IG_CHECK_EQ_U(ig_app_get_counters(&app)->rx_second_sender, 0u);
 }
 
+/* FD bus: the genuine controller sends VEL_REQUEST_FD (0x12F); a second
+ * node sends classic VEL_REQUEST (0x120) with its own counters: both kinds
+ * accepted within stale_cycles is two senders. Also a frame on 0x108 (the
+ * classic clamped command, unused on an FD bus) is foreign. */
+static void test_fd_bus_second_kind_and_classic_own_id(void)
+{
+    for (int k = 0; k < 2; k++) {
+        setup(IG_APP_PROFILE_NATIVE, 1000u);
+        cfg.bus.fd = true;
+        cfg.bus.data_bps = 5000000u;
+        EXPECT_ST(ig_app_init(&app, &cfg, &mon_hal), IG_OK);
+        /* the genuine controller: FD requests every cycle, classic states */
+        pl.send_request = false;
+        ig_sim_node *other = ig_sim_bus_add_node(&bus);
+        ig_hal oh = ig_sim_node_hal(other);
+        ig_native_tx otx;
+        ig_native_tx_init(&otx);
+        unsigned n_run = 0, k_stop = 0;
+        for (unsigned i = 0; i < 200u; i++) {
+            ig_native_vel_all v;
+            memset(&v, 0, sizeof v);
+            v.n_joints = cfg.monitor.robot->n_joints;
+            ig_can_frame f;
+            EXPECT_ST(ig_native_encode_vel_request_fd(&pl.tx, &v, &f), IG_OK);
+            send(&f);
+            if (state() == IG_MONITOR_RUN) {
+                n_run++;
+            }
+            if ((n_run > 20u) && ((i % 2u) == 0u)) {
+                ig_native_vel_group g;
+                memset(&g, 0, sizeof g);
+                g.dq_rad_s[0] = 1.0f;
+                if (k == 0) {
+                    EXPECT_ST(ig_native_encode_vel_request(&otx, &g, &f), IG_OK);
+                } else {
+                    EXPECT_ST(ig_native_encode_vel_clamped(&otx, &g, &f), IG_OK);
+                }
+                EXPECT_ST(ig_hal_can_send(&oh, &f), IG_OK);
+                if (k_stop == 0u) {
+                    k_stop = i;
+                }
+            }
+            step();
+            if ((k_stop != 0u) && (state() != IG_MONITOR_RUN)) {
+                break;
+            }
+        }
+        IG_CHECK(n_run > 20u);
+        IG_CHECK_EQ_INT(ig_app_outputs(&app)->fault,
+                        (k == 0) ? IG_MONITOR_FAULT_CMD_SECOND_SENDER : IG_MONITOR_FAULT_FOREIGN_TX);
+    }
+}
+
 /* ---- cycle breaks ----------------------------------------------------------- */
 
 /* The monitor does not run for 200 ms (stall): on its next cycle the gap
@@ -490,6 +543,7 @@ int main(int argc, char **argv)
     IG_RUN(test_second_sender_on_request_stops_within_50_ms);
     IG_RUN(test_foreign_frame_on_own_output_id_stops_at_once);
     IG_RUN(test_own_frames_and_duplicates_are_not_foreign);
+    IG_RUN(test_fd_bus_second_kind_and_classic_own_id);
     IG_RUN(test_stall_latches_until_one_reset_at_standstill);
     IG_RUN(test_late_tick_boundary);
     IG_RUN(test_restart_latches);
