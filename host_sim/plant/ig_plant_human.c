@@ -1,6 +1,8 @@
 /* ig_plant_human: see the header. */
 #include "host_sim/plant/ig_plant_human.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -85,16 +87,10 @@ static ig_status hfail(char *err, size_t err_len, const char *file, unsigned lin
     return IG_E_FORMAT;
 }
 
+/* decimal only, finite, in [lo, hi] (host_sim/common/ig_cli_args.h) */
 static bool hnum(const char *t, double lo, double hi, double *v)
 {
-    char *end = NULL;
-    errno = 0;
-    double x = strtod(t, &end);
-    if (end == t || *end != '\0' || errno == ERANGE || !isfinite(x) || x < lo || x > hi) {
-        return false;
-    }
-    *v = x;
-    return true;
+    return ig_args_decimal(t, lo, hi, v);
 }
 
 static int region_by_name(const char *n)

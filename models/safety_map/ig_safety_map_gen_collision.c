@@ -2,6 +2,8 @@
  * its command line (shared by ig-sim map and build/ig-mapgen). */
 #include "models/safety_map/ig_safety_map_gen_collision.h"
 
+#include "host_sim/common/ig_cli_args.h"
+
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -149,6 +151,11 @@ int ig_safety_map_gen_cli(const char *prog, int argc, char **argv)
     ig_map_gen_options opt;
     ig_map_gen_options_default(&opt);
     bool quiet = false;
+    char arg_err[256];
+    if (!ig_args_check_repeats(argc, argv, 1, prog, NULL, arg_err, sizeof arg_err)) {
+        (void)fprintf(stderr, "%s\n", arg_err);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
@@ -161,17 +168,12 @@ int ig_safety_map_gen_cli(const char *prog, int argc, char **argv)
             }
             dir = argv[++i];
         } else if (strcmp(a, "--threads") == 0) {
-            char *end = NULL;
-            long n = 0;
-            if (i + 1 < argc) {
-                errno = 0;
-                n = strtol(argv[i + 1], &end, 10);
-            }
-            if ((i + 1 >= argc) || (end == argv[i + 1]) || (*end != '\0') || (errno != 0) || (n < 1) || (n > 16)) {
+            uint32_t n = 0u; /* decimal only (host_sim/common/ig_cli_args.h) */
+            if ((i + 1 >= argc) || !ig_args_u32(argv[i + 1], 1u, 16u, &n)) {
                 (void)fprintf(stderr, "%s: --threads must be an integer in [1, 16]\n", prog);
                 return 2;
             }
-            opt.threads = (unsigned)n;
+            opt.threads = n;
             i++;
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = true;

@@ -8,6 +8,7 @@
  * - the shared strict parser (host_sim/common/ig_cli_args.h) itself.
  * Runs the programs of `make all`. */
 #include "host_sim/common/ig_cli_args.h"
+#include "host_sim/plant/ig_plant_human.h"
 #include "tests/harness/ig_test.h"
 #include "tests/harness/ig_test_proc.h"
 
@@ -241,6 +242,15 @@ static void test_numbers_are_decimal(void)
     expect_refused("build/impactguard --can vcan0 --robot panda --rate 0x3e8", "--rate");
     expect_refused("build/ig-plant --can vcan0 --scenario x --seed 0x10", "--seed");
     expect_refused("build/ig-plant --can vcan0 --scenario x --ext-window 0x1,1", "--ext-window");
+    expect_refused("build/ig-mapgen --threads 0x2 --out build/none", "--threads");
+    /* the human file's numbers too (docs/simulator.md: decimal) */
+    static ig_plant_human h;
+    char herr[256];
+    const char *hex = "position 0x1p-1 0.47 -0.25\n";
+    IG_CHECK(ig_plant_human_parse(hex, strlen(hex), "h.txt", &h, herr, sizeof herr) != IG_OK);
+    IG_CHECK(strncmp(herr, "h.txt:1:", 8) == 0);
+    const char *dec = "position 0.5 0.47 -0.25\n";
+    IG_CHECK_EQ_INT(ig_plant_human_parse(dec, strlen(dec), "h.txt", &h, herr, sizeof herr), IG_OK);
     /* decimal forms stay accepted */
     IG_CHECK_EQ_INT(run("build/ig-sim collide --part nasal --mass 4.0e0 --speed .5 --json"), 0);
 }
@@ -254,6 +264,7 @@ static void test_repeated_options_are_errors(void)
     expect_refused("build/ig-demo --svg a.svg --svg b.svg", "--svg given twice");
     expect_refused("build/ig-audit log x.log --robot panda --robot ur5e", "--robot given twice");
     expect_refused("build/ig-audit design --robot panda --seed 1 --seed 2", "--seed given twice");
+    expect_refused("build/ig-mapgen --out build/none --out build/none2", "--out given twice");
     /* urdf2c's --point is one per monitored point: repeatable */
     IG_CHECK(run("build/ig-sim urdf2c x.urdf --name x --point a:l:0,0,0:0.1 --point b:l:0,0,0:0.1") == 2);
     IG_CHECK(strstr(g_err, "twice") == NULL);
