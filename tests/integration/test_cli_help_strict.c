@@ -221,6 +221,93 @@ static void test_documented_options_are_in_the_help(void)
     IG_CHECK_GT(g_checked, 40); /* the scan found the documented options */
 }
 
+/* Every option a program's parser names (the "--x" in its string literals,
+ * comments left out) is in its --help: the other direction of the check
+ * above, so an option added to a parser without its help line fails here. */
+static void test_every_parsed_option_is_in_the_help(void)
+{
+    static const struct {
+        const char *src;
+        const char *help_cmd;
+    } k_sources[] = {
+        {"firmware/targets/linux/main_linux.c", "build/impactguard --help"},
+        {"host_sim/plant/ig_plant_main.c", "build/ig-plant --help"},
+        {"host_sim/demo/ig_demo_main.c", "build/ig-demo --help"},
+        {"host_sim/audit/ig_audit_main.c", "build/ig-audit --help"},
+        {"host_sim/ig_sim/cmd_collide.c", "build/ig-sim collide --help"},
+        {"models/collision/ig_collision_cli.c", "build/ig-sim collide --help"},
+        {"host_sim/ig_sim/cmd_table.c", "build/ig-sim table --help"},
+        {"host_sim/ig_sim/cmd_iso.c", "build/ig-sim iso --help"},
+        {"host_sim/ig_sim/cmd_reflect.c", "build/ig-sim reflect --help"},
+        {"host_sim/ig_sim/cmd_urdf2c.c", "build/ig-sim urdf2c --help"},
+        {"host_sim/ig_sim/cmd_limit.c", "build/ig-sim limit --help"},
+        {"models/safety_map/ig_safety_map_gen_collision.c", "build/ig-mapgen --help"},
+    };
+    static char src[200000];
+    unsigned checked = 0u;
+    for (size_t f = 0; f < sizeof k_sources / sizeof k_sources[0]; f++) {
+        const size_t len = ig_test_proc_read_file(k_sources[f].src, src, sizeof src);
+        IG_CHECK_MSG(len > 0u, k_sources[f].src);
+        IG_CHECK_EQ_INT(run(k_sources[f].help_cmd), 0);
+        static char help[65536];
+        memcpy(help, g_out, sizeof help - 1u);
+        help[sizeof help - 1u] = '\0';
+        bool in_comment = false, in_lit = false;
+        for (size_t i = 0; i < len; i++) {
+            if (in_comment) {
+                if ((src[i] == '*') && (src[i + 1] == '/')) {
+                    in_comment = false;
+                    i++;
+                }
+                continue;
+            }
+            if (!in_lit && (src[i] == '/') && (src[i + 1] == '*')) {
+                in_comment = true;
+                i++;
+                continue;
+            }
+            if ((src[i] == '"') && ((i == 0) || (src[i - 1] != '\\') || (src[i - 2] == '\\'))) {
+                in_lit = !in_lit;
+                continue;
+            }
+            if (!in_lit || (src[i] != '-') || (src[i + 1] != '-') || !islower((unsigned char)src[i + 2])) {
+                continue;
+            }
+            const char prev = src[i - 1];
+            if ((prev != '"') && (prev != ' ') && (prev != '[') && (prev != '|') && (prev != '(')) {
+                continue;
+            }
+            char opt[64];
+            size_t n = 0;
+            while ((n + 1 < sizeof opt) &&
+                   (islower((unsigned char)src[i + n]) || isdigit((unsigned char)src[i + n]) || (src[i + n] == '-'))) {
+                opt[n] = src[i + n];
+                n++;
+            }
+            opt[n] = '\0';
+            i += n - 1u;
+            if (strcmp(opt, "--help") == 0) {
+                continue;
+            }
+            bool found = false;
+            for (const char *p = strstr(help, opt); p != NULL; p = strstr(p + 1, opt)) {
+                const char after = p[n];
+                if (!(islower((unsigned char)after) || isdigit((unsigned char)after) || (after == '-'))) {
+                    found = true;
+                    break;
+                }
+            }
+            char msg[256];
+            snprintf(msg, sizeof msg, "%s parses %s, '%s' does not list it", k_sources[f].src, opt,
+                     k_sources[f].help_cmd);
+            IG_CHECK_MSG(found, msg);
+            checked++;
+        }
+    }
+    printf("checked %u parsed options\n", checked);
+    IG_CHECK_GT(checked, 60);
+}
+
 static void expect_refused(const char *cmd, const char *must_name)
 {
     const int rc = run(cmd);
@@ -323,6 +410,7 @@ int main(int argc, char **argv)
     ig_test_init(argc, argv);
     IG_RUN(test_every_help_exits_0);
     IG_RUN(test_documented_options_are_in_the_help);
+    IG_RUN(test_every_parsed_option_is_in_the_help);
     IG_RUN(test_numbers_are_decimal);
     IG_RUN(test_repeated_options_are_errors);
     IG_RUN(test_strict_parser);
