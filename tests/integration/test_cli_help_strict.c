@@ -8,6 +8,7 @@
  * - the shared strict parser (host_sim/common/ig_cli_args.h) itself.
  * Runs the programs of `make all`. */
 #include "host_sim/common/ig_cli_args.h"
+#include "host_sim/plant/ig_plant_human.h"
 #include "tests/harness/ig_test.h"
 #include "tests/harness/ig_test_proc.h"
 
@@ -30,29 +31,63 @@ typedef struct {
     const char *help_cmd;
 } binary;
 
-static const binary k_binaries[] = {
+/* ig-sim's subcommands are read from `ig-sim --help` (so a new one is
+ * covered without editing this list); the others are fixed. */
+static const binary k_fixed[] = {
     {"impactguard", "build/impactguard --help"},
     {"ig-plant", "build/ig-plant --help"},
     {"ig-demo", "build/ig-demo --help"},
     {"ig-audit design", "build/ig-audit design --help"},
     {"ig-audit log", "build/ig-audit log --help"},
     {"ig-audit", "build/ig-audit --help"},
-    {"ig-sim collide", "build/ig-sim collide --help"},
-    {"ig-sim table", "build/ig-sim table --help"},
-    {"ig-sim iso", "build/ig-sim iso --help"},
-    {"ig-sim map", "build/ig-sim map --help"},
-    {"ig-sim reflect", "build/ig-sim reflect --help"},
-    {"ig-sim urdf2c", "build/ig-sim urdf2c --help"},
-    {"ig-sim limit", "build/ig-sim limit --help"},
-    {"ig-sim validate", "build/ig-sim validate --help"},
-    {"ig-sim", "build/ig-sim --help"},
+    {"ig-mapgen", "build/ig-mapgen --help"},
+    {"ig-proto-busload", "build/ig-proto-busload --help"},
+    {"ig-proto-encode", "build/ig-proto-encode --help"},
+    {"ig-proto-dbcinfo", "build/ig-proto-dbcinfo --help"},
 };
-#define N_BINARIES (sizeof k_binaries / sizeof k_binaries[0])
+#define MAX_BINARIES 32u
+static binary k_binaries[MAX_BINARIES];
+static char g_names[MAX_BINARIES][2][64];
+static size_t N_BINARIES;
 
-static char g_help[N_BINARIES][32768];
+static int run(const char *cmd);
+
+/* the fixed binaries, then "ig-sim SUB" for each subcommand ig-sim lists,
+ * then "ig-sim" itself (longest names first for binary_of) */
+static void list_binaries(void)
+{
+    N_BINARIES = 0u;
+    for (size_t i = 0; i < sizeof k_fixed / sizeof k_fixed[0]; i++) {
+        k_binaries[N_BINARIES++] = k_fixed[i];
+    }
+    IG_CHECK_EQ_INT(run("build/ig-sim --help"), 0);
+    const char *p = strstr(g_out, "commands:");
+    IG_CHECK(p != NULL);
+    unsigned subs = 0u;
+    while ((p != NULL) && ((p = strchr(p, '\n')) != NULL) && (N_BINARIES + 1u < MAX_BINARIES)) {
+        p++;
+        char name[32];
+        if ((p[0] != ' ') || (sscanf(p, " %31[a-z0-9_-]", name) != 1)) {
+            continue;
+        }
+        snprintf(g_names[N_BINARIES][0], sizeof g_names[0][0], "ig-sim %s", name);
+        snprintf(g_names[N_BINARIES][1], sizeof g_names[0][1], "build/ig-sim %s --help", name);
+        k_binaries[N_BINARIES].doc_name = g_names[N_BINARIES][0];
+        k_binaries[N_BINARIES].help_cmd = g_names[N_BINARIES][1];
+        N_BINARIES++;
+        subs++;
+    }
+    IG_CHECK_GE(subs, 7u); /* collide, table, iso, map, reflect, urdf2c, limit, ... */
+    k_binaries[N_BINARIES].doc_name = "ig-sim";
+    k_binaries[N_BINARIES].help_cmd = "build/ig-sim --help";
+    N_BINARIES++;
+}
+
+static char g_help[MAX_BINARIES][32768];
 
 static void test_every_help_exits_0(void)
 {
+    list_binaries();
     for (size_t b = 0; b < N_BINARIES; b++) {
         const int rc = run(k_binaries[b].help_cmd);
         IG_CHECK_MSG(rc == 0, k_binaries[b].help_cmd);
@@ -186,6 +221,93 @@ static void test_documented_options_are_in_the_help(void)
     IG_CHECK_GT(g_checked, 40); /* the scan found the documented options */
 }
 
+/* Every option a program's parser names (the "--x" in its string literals,
+ * comments left out) is in its --help: the other direction of the check
+ * above, so an option added to a parser without its help line fails here. */
+static void test_every_parsed_option_is_in_the_help(void)
+{
+    static const struct {
+        const char *src;
+        const char *help_cmd;
+    } k_sources[] = {
+        {"firmware/targets/linux/main_linux.c", "build/impactguard --help"},
+        {"host_sim/plant/ig_plant_main.c", "build/ig-plant --help"},
+        {"host_sim/demo/ig_demo_main.c", "build/ig-demo --help"},
+        {"host_sim/audit/ig_audit_main.c", "build/ig-audit --help"},
+        {"host_sim/ig_sim/cmd_collide.c", "build/ig-sim collide --help"},
+        {"models/collision/ig_collision_cli.c", "build/ig-sim collide --help"},
+        {"host_sim/ig_sim/cmd_table.c", "build/ig-sim table --help"},
+        {"host_sim/ig_sim/cmd_iso.c", "build/ig-sim iso --help"},
+        {"host_sim/ig_sim/cmd_reflect.c", "build/ig-sim reflect --help"},
+        {"host_sim/ig_sim/cmd_urdf2c.c", "build/ig-sim urdf2c --help"},
+        {"host_sim/ig_sim/cmd_limit.c", "build/ig-sim limit --help"},
+        {"models/safety_map/ig_safety_map_gen_collision.c", "build/ig-mapgen --help"},
+    };
+    static char src[200000];
+    unsigned checked = 0u;
+    for (size_t f = 0; f < sizeof k_sources / sizeof k_sources[0]; f++) {
+        const size_t len = ig_test_proc_read_file(k_sources[f].src, src, sizeof src);
+        IG_CHECK_MSG(len > 0u, k_sources[f].src);
+        IG_CHECK_EQ_INT(run(k_sources[f].help_cmd), 0);
+        static char help[65536];
+        memcpy(help, g_out, sizeof help - 1u);
+        help[sizeof help - 1u] = '\0';
+        bool in_comment = false, in_lit = false;
+        for (size_t i = 0; i < len; i++) {
+            if (in_comment) {
+                if ((src[i] == '*') && (src[i + 1] == '/')) {
+                    in_comment = false;
+                    i++;
+                }
+                continue;
+            }
+            if (!in_lit && (src[i] == '/') && (src[i + 1] == '*')) {
+                in_comment = true;
+                i++;
+                continue;
+            }
+            if ((src[i] == '"') && ((i == 0) || (src[i - 1] != '\\') || (src[i - 2] == '\\'))) {
+                in_lit = !in_lit;
+                continue;
+            }
+            if (!in_lit || (src[i] != '-') || (src[i + 1] != '-') || !islower((unsigned char)src[i + 2])) {
+                continue;
+            }
+            const char prev = src[i - 1];
+            if ((prev != '"') && (prev != ' ') && (prev != '[') && (prev != '|') && (prev != '(')) {
+                continue;
+            }
+            char opt[64];
+            size_t n = 0;
+            while ((n + 1 < sizeof opt) &&
+                   (islower((unsigned char)src[i + n]) || isdigit((unsigned char)src[i + n]) || (src[i + n] == '-'))) {
+                opt[n] = src[i + n];
+                n++;
+            }
+            opt[n] = '\0';
+            i += n - 1u;
+            if (strcmp(opt, "--help") == 0) {
+                continue;
+            }
+            bool found = false;
+            for (const char *p = strstr(help, opt); p != NULL; p = strstr(p + 1, opt)) {
+                const char after = p[n];
+                if (!(islower((unsigned char)after) || isdigit((unsigned char)after) || (after == '-'))) {
+                    found = true;
+                    break;
+                }
+            }
+            char msg[256];
+            snprintf(msg, sizeof msg, "%s parses %s, '%s' does not list it", k_sources[f].src, opt,
+                     k_sources[f].help_cmd);
+            IG_CHECK_MSG(found, msg);
+            checked++;
+        }
+    }
+    printf("checked %u parsed options\n", checked);
+    IG_CHECK_GT(checked, 60);
+}
+
 static void expect_refused(const char *cmd, const char *must_name)
 {
     const int rc = run(cmd);
@@ -207,6 +329,15 @@ static void test_numbers_are_decimal(void)
     expect_refused("build/impactguard --can vcan0 --robot panda --rate 0x3e8", "--rate");
     expect_refused("build/ig-plant --can vcan0 --scenario x --seed 0x10", "--seed");
     expect_refused("build/ig-plant --can vcan0 --scenario x --ext-window 0x1,1", "--ext-window");
+    expect_refused("build/ig-mapgen --threads 0x2 --out build/none", "--threads");
+    /* the human file's numbers too (docs/simulator.md: decimal) */
+    static ig_plant_human h;
+    char herr[256];
+    const char *hex = "position 0x1p-1 0.47 -0.25\n";
+    IG_CHECK(ig_plant_human_parse(hex, strlen(hex), "h.txt", &h, herr, sizeof herr) != IG_OK);
+    IG_CHECK(strncmp(herr, "h.txt:1:", 8) == 0);
+    const char *dec = "position 0.5 0.47 -0.25\n";
+    IG_CHECK_EQ_INT(ig_plant_human_parse(dec, strlen(dec), "h.txt", &h, herr, sizeof herr), IG_OK);
     /* decimal forms stay accepted */
     IG_CHECK_EQ_INT(run("build/ig-sim collide --part nasal --mass 4.0e0 --speed .5 --json"), 0);
 }
@@ -220,6 +351,7 @@ static void test_repeated_options_are_errors(void)
     expect_refused("build/ig-demo --svg a.svg --svg b.svg", "--svg given twice");
     expect_refused("build/ig-audit log x.log --robot panda --robot ur5e", "--robot given twice");
     expect_refused("build/ig-audit design --robot panda --seed 1 --seed 2", "--seed given twice");
+    expect_refused("build/ig-mapgen --out build/none --out build/none2", "--out given twice");
     /* urdf2c's --point is one per monitored point: repeatable */
     IG_CHECK(run("build/ig-sim urdf2c x.urdf --name x --point a:l:0,0,0:0.1 --point b:l:0,0,0:0.1") == 2);
     IG_CHECK(strstr(g_err, "twice") == NULL);
@@ -278,6 +410,7 @@ int main(int argc, char **argv)
     ig_test_init(argc, argv);
     IG_RUN(test_every_help_exits_0);
     IG_RUN(test_documented_options_are_in_the_help);
+    IG_RUN(test_every_parsed_option_is_in_the_help);
     IG_RUN(test_numbers_are_decimal);
     IG_RUN(test_repeated_options_are_errors);
     IG_RUN(test_strict_parser);
