@@ -367,9 +367,9 @@ probe_rate() {
 
 # the monitor when it cannot keep its rate: in RUN at $RATE, then for 1 s
 # CPU hogs at a higher priority than the monitor on every CPU (it misses its
-# deadlines), then the hogs end. It must go to FAULT with the stop output
-# asserted and stay in FAULT to the end (latched: only a reset request at
-# standstill leaves FAULT, docs/monitor.md), the plant seeing it.
+# deadlines), then the hogs end. It must go to FAULT cycle_break with the stop
+# output asserted and stay in FAULT to the end (latched: only a reset request
+# at standstill leaves FAULT, docs/monitor.md), the plant seeing it.
 sec_overload() {
     local n=overload.$RATE i
     section "6. overload: the monitor kept from running on time for 1 s ($RATE Hz)"
@@ -396,7 +396,9 @@ sec_overload() {
     first_fault=$(awk -F, 'NR>1 && $NF==3 {print NR; exit}' "$W/$n.csv")
     rerun=$(awk -F, -v f="${first_fault:-0}" 'f>0 && NR>f && $NF!=3 {c++} END {print c+0}' "$W/$n.csv")
     echo "  overload: monitor overruns ${ov:-?}, $(grep -o 'max wake-up lateness [0-9]* us' "$W/$n.mon" | tail -1); last status: $last"
-    if [ "$run_before" -gt 0 ] && [ "${ov:-0}" -gt 0 ] && echo "$last" | grep -q 'state=fault' &&
+    # documented (firmware/app/ig_app.h cycle_late_max_us): a cycle later than
+    # stale_cycles periods after its deadline is a cycle break, latched category 0
+    if [ "$run_before" -gt 0 ] && [ "${ov:-0}" -gt 0 ] && echo "$last" | grep -q 'state=fault fault=cycle_break\|state=fault .*fault=cycle_break' &&
         echo "$last" | grep -q 'stop=1' && [ -n "$first_fault" ] && [ "$rerun" = 0 ]; then
         ok "overload at $RATE Hz: RUN, then $ov overruns -> FAULT ($(echo "$last" | grep -o 'fault=[a-z_]*')), stop output asserted, latched to the end ($(($(wc -l <"$W/$n.csv") - first_fault)) plant cycles after it)"
     else
