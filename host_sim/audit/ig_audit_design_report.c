@@ -452,10 +452,12 @@ static void write_md(FILE *f, const void *ctx)
     fprintf(f, "### The paper's design questions (Sec. 4.4, Fig. 11)\n\n");
     fprintf(f, "\"paper\": nasal bone, unconstrained human, %.0f N, no uncertainty factor: the question as the paper "
                "poses it. \"monitor\": the configured limits above (guarded regions, both contact cases, tolerances "
-               "divided by %.3f). ISO: face region, transient contact (ISO/TS 15066 Annex A).\n\n",
+               "divided by %.3f). ISO: region nasal, i.e. the ISO/TS 15066 region face, transient contact "
+               "(Annex A).\n\n",
             IG_TOL_NASAL_FORCE_N, L->uncertainty_factor);
     fprintf(f, "**At a given speed, the largest reflected mass, and the payload limit**\n\n");
-    fprintf(f, "| speed (m/s) | largest mass, paper (kg) | largest mass, monitor (kg) | largest mass, ISO face (kg) | "
+    fprintf(f, "| speed (m/s) | largest mass, paper (kg) | largest mass, monitor (kg) | "
+               "largest mass, ISO nasal (face) (kg) | "
                "payload limit, paper (kg) | payload limit, monitor (kg) |\n|---|---|---|---|---|---|\n");
     for (size_t k = 0u; k < res->n_speed_answers; k++) {
         const ig_audit_design_speed_answer *a = &res->speed_answer[k];
@@ -486,7 +488,7 @@ static void write_md(FILE *f, const void *ctx)
                "reflected mass along the motion over the first %u samples stays within the speed's mass bound.\n\n",
             IG_AUDIT_DESIGN_PAYLOAD_SUBSET);
     fprintf(f, "**At a given reflected mass, the largest speed**\n\n| mass (kg) | what | largest speed, paper (m/s) | "
-               "largest speed, monitor (m/s) | largest speed, ISO face (m/s) |\n|---|---|---|---|---|\n");
+               "largest speed, monitor (m/s) | largest speed, ISO nasal (face) (m/s) |\n|---|---|---|---|---|\n");
     for (size_t k = 0u; k < res->n_mass_answers; k++) {
         const ig_audit_design_mass_answer *a = &res->mass_answer[k];
         fprintf(f, "| %.3f | %s | %s | %s | %s |\n", a->mass_kg, a->label,
