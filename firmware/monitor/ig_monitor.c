@@ -54,6 +54,9 @@ ig_status ig_monitor_init(ig_monitor_state *s, const ig_monitor_config *cfg)
             if (ig_rbd_model_init_f(&s->model, cfg->robot) != IG_OK) {
                 refuse(s, IG_MONITOR_FAULT_CFG_ROBOT);
                 st = IG_E_CONFIG;
+            } else if (ig_rbd_surface_init_f(&s->surface, cfg->robot, cfg->surface) != IG_OK) {
+                refuse(s, IG_MONITOR_FAULT_CFG_SURFACE);
+                st = IG_E_CONFIG;
             } else {
                 const ig_robot_desc *d = cfg->robot;
                 for (uint32_t j = 0u; j < (uint32_t)d->n_joints; j++) {
@@ -489,8 +492,12 @@ static void fill_not_initialised(const ig_monitor_state *s, ig_monitor_outputs *
     out->stop_category = IG_MONITOR_STOP_CAT0;
     out->limiting_point = -1;
     out->limiting_region = -1;
+    out->limiting_capsule = -1;
     for (uint32_t p = 0u; p < (uint32_t)IG_MAX_POINTS; p++) {
         out->point[p].limiting_region = -1;
+    }
+    for (uint32_t c = 0u; c < (uint32_t)IG_MAX_CAPSULES; c++) {
+        out->capsule[c].limiting_region = -1;
     }
 }
 
@@ -564,12 +571,18 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     /* ev[p] is written whole by ig_monitor_eval_point (or below) for every
      * p < n_points, the only ones read */
     ig_monitor_point_eval ev[IG_MAX_POINTS];
+    ig_monitor_point_eval evc[IG_MAX_CAPSULES];
+    ig_monitor_cycle cy;
     float alpha = 1.0f;
     int8_t lim_point = -1;
+    int8_t lim_capsule = -1;
+    if (model_st == IG_OK) {
+        ig_monitor_prepare_cycle(s, v.dq, cmd, &cy);
+    }
     for (uint32_t p = 0u; p < (uint32_t)cfg->robot->n_points; p++) {
         ig_monitor_point_eval *e = &ev[p];
         if (model_st == IG_OK) {
-            ig_monitor_eval_point(s, (uint8_t)p, v.dq, cmd, e);
+            ig_monitor_eval_point(s, &cy, (uint8_t)p, v.dq, cmd, e);
         } else {
             /* no valid model state to query (the queries would assert): the
              * heaviest mass and no allowed speed; the step ends in FAULT */
@@ -583,6 +596,23 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
                 alpha = e->alpha;
                 lim_point = (int8_t)p;
             }
+        }
+    }
+    /* every capsule of the surface (a named point wins a tie) */
+    for (uint32_t c = 0u; c < (uint32_t)s->surface.n_capsules; c++) {
+        ig_monitor_point_eval *e = &evc[c];
+        if (model_st == IG_OK) {
+            ig_monitor_eval_capsule(s, &cy, (uint8_t)c, e);
+        } else {
+            ig_monitor_zero_bytes(e, sizeof *e);
+            e->mass_kg = (float)IG_RBD_MASS_CAP_KG;
+            e->limiting_region = -1;
+            e->alpha = 0.0f;
+        }
+        if (e->alpha < alpha) {
+            alpha = e->alpha;
+            lim_capsule = (int8_t)c;
+            lim_point = -1;
         }
     }
 
@@ -752,9 +782,41 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     out->alpha = applied_alpha;
     out->limiting_point = -1;
     out->limiting_region = -1;
+    out->limiting_capsule = -1;
+    out->limiting_capsule_s = 0.0f;
     if ((alpha < 1.0f) && (lim_point >= 0)) {
         out->limiting_point = lim_point;
         out->limiting_region = ev[(uint32_t)lim_point].limiting_region;
+    } else if ((alpha < 1.0f) && (lim_capsule >= 0)) {
+        out->limiting_capsule = lim_capsule;
+        out->limiting_capsule_s = (float)evc[(uint32_t)lim_capsule].fast_end;
+        out->limiting_region = evc[(uint32_t)lim_capsule].limiting_region;
+    } else {
+        /* alpha 1: nothing limits */
+    }
+    out->n_capsules = s->surface.n_capsules;
+    for (uint32_t c = 0u; c < (uint32_t)IG_MAX_CAPSULES; c++) {
+        ig_monitor_capsule_out *co = &out->capsule[c];
+        if (c < (uint32_t)s->surface.n_capsules) {
+            const ig_monitor_point_eval *e = &evc[c];
+            co->speed_meas_m_s = e->speed_meas_m_s;
+            co->speed_cmd_m_s = e->speed_cmd_m_s;
+            co->impact_speed_m_s = ig_mon_max(applied_alpha * e->speed_cmd_m_s, e->speed_meas_m_s) + e->allowance_m_s;
+            co->mass_kg = e->mass_kg;
+            co->v_allowed_m_s = e->v_allowed_m_s;
+            co->alpha = e->alpha;
+            co->fast_s = (float)e->fast_end;
+            co->limiting_region = e->limiting_region;
+        } else {
+            co->speed_meas_m_s = 0.0f;
+            co->speed_cmd_m_s = 0.0f;
+            co->impact_speed_m_s = 0.0f;
+            co->mass_kg = 0.0f;
+            co->v_allowed_m_s = 0.0f;
+            co->alpha = 0.0f;
+            co->fast_s = 0.0f;
+            co->limiting_region = -1;
+        }
     }
     for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
         out->predicted_force_N[r] = 0.0f;

@@ -44,6 +44,7 @@
 #include "models/core/ig_body.h"
 #include "models/core/ig_status.h"
 #include "models/rbd/ig_rbd.h"
+#include "models/rbd/ig_rbd_reflect.h"
 #include "models/rbd/ig_robot.h"
 #include "models/safety_map/ig_safety_map.h"
 
@@ -136,7 +137,8 @@ typedef enum {
     IG_MONITOR_FAULT_CFG_STANDSTILL = 55,        /* standstill_rad_s */
     IG_MONITOR_FAULT_CFG_STARTUP = 56,           /* startup_cycles */
     IG_MONITOR_FAULT_CFG_PAYLOAD = 57,           /* payload_mass_max_kg / payload_com_max_m / payload_inertia_max_kgm2 */
-    IG_MONITOR_FAULT_CFG_DIRECTION = 58          /* direction_eps_m_s */
+    IG_MONITOR_FAULT_CFG_DIRECTION = 58,         /* direction_eps_m_s */
+    IG_MONITOR_FAULT_CFG_SURFACE = 59            /* surface: refused by ig_rbd_surface_init_f */
 } ig_monitor_fault;
 
 /* Which model gives the allowed speed. */
@@ -216,6 +218,10 @@ typedef struct {
     float payload_mass_max_kg;        /* plausible payload bounds */
     float payload_com_max_m;          /* |com| bound, flange frame */
     float payload_inertia_max_kgm2;   /* bound on each inertia component */
+    /* The arm's surface (capsules) and drive acceleration limits
+     * (models/rbd/ig_surface.h): every capsule is bounded every cycle
+     * besides the named points. NULL: the default along the skeleton. */
+    const ig_surface_desc *surface;
 } ig_monitor_config;
 
 /* ---- inputs (as the CAN layer delivers them) ---------------------------- */
@@ -290,6 +296,20 @@ typedef struct {
     float allowed_speed_m_s[IG_REGION_COUNT]; /* per region, worst contact case */
 } ig_monitor_point_out;
 
+/* Per capsule of the surface (zeros beyond n_capsules). Speeds are bounds
+ * over the whole capsule surface; the mass is the one the clamp used (the
+ * energy bound: what the arm can bring, docs/monitor.md). */
+typedef struct {
+    float speed_meas_m_s;         /* bound of |v| over the surface, measured state */
+    float speed_cmd_m_s;          /* the same for the unclamped command */
+    float impact_speed_m_s;       /* max(alpha * cmd, meas) + allowance */
+    float mass_kg;                /* mass used */
+    float v_allowed_m_s;          /* allowed impact speed for that mass, all guarded regions */
+    float alpha;                  /* this capsule's own scale factor */
+    float fast_s;                 /* position along the capsule (0 = end a, 1 = end b) of its faster commanded end */
+    int8_t limiting_region;       /* region giving v_allowed (-1 none) */
+} ig_monitor_capsule_out;
+
 typedef struct {
     uint32_t meas_nonfinite;
     uint32_t meas_pos_range;
@@ -313,6 +333,13 @@ typedef struct {
     int8_t limiting_region;             /* -1 when none */
     ig_monitor_point_out point[IG_MAX_POINTS];
     float predicted_force_N[IG_REGION_COUNT]; /* worst over points */
+    /* the surface: the limiting element is a named point (limiting_point)
+     * or a capsule (limiting_capsule), the one with the lowest own alpha
+     * (a point wins a tie); -1 when alpha == 1 / none */
+    uint8_t n_capsules;
+    int8_t limiting_capsule;
+    float limiting_capsule_s;           /* position along it (0 = a, 1 = b) */
+    ig_monitor_capsule_out capsule[IG_MAX_CAPSULES];
     ig_monitor_state_id state;
     ig_monitor_fault fault;
     bool stop_output;                   /* true: assert the stop output (drives de-energised) */
@@ -350,6 +377,7 @@ typedef struct {
     bool initialised;
     ig_rbd_model_f model;
     ig_rbd_state_f rbd;
+    ig_rbd_surface_f surface;
     ig_monitor_state_id state;
     ig_monitor_fault fault;
     ig_monitor_stop_category stop_category;
@@ -432,6 +460,18 @@ const char *ig_monitor_startup_reason_name(ig_monitor_startup_reason r);
  * the configuration is refused. Needs about sizeof(ig_monitor_state) +
  * sizeof(ig_monitor_outputs) of stack: run it from a thread with room, or
  * give it static storage (it uses static storage; not reentrant). */
+/* Speed bounds over every capsule surface (m/s, zeros beyond the surface's
+ * capsules) for the joint velocity dq at the state's last evaluated
+ * configuration: what supervision compares with the capsules' allowed
+ * speeds (outputs.capsule[c].v_allowed_m_s - allowance). Needs an
+ * initialised state that has run at least one step with a valid model;
+ * otherwise writes zeros and returns 0, else the capsule count. */
+uint8_t ig_monitor_surface_speeds(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS],
+                                  float speed_m_s[IG_MAX_CAPSULES]);
+
+/* Name of capsule c of the state's surface ("" if none). */
+const char *ig_monitor_capsule_name(const ig_monitor_state *s, uint8_t c);
+
 uint32_t ig_monitor_run_vectors(const ig_robot_desc *robot, float alpha_out[IG_MONITOR_VECTOR_COUNT]);
 
 #endif

@@ -74,6 +74,9 @@ void ig_monitor_config_default(ig_monitor_config *cfg, const ig_robot_desc *robo
             cfg->zone[p][r].z_max_m = 0.0f;
         }
     }
+    /* the robot's shipped surface (models/rbd/robots/ig_surface_shipped.c);
+     * NULL for other robots: the default along the skeleton */
+    cfg->surface = ig_surface_find(robot);
     cfg->zone_margin_m = 0.05f;
     cfg->pos_margin_rad = 0.02f;
     cfg->vel_margin_rel = 0.10f;
@@ -270,6 +273,7 @@ const char *ig_monitor_fault_name(ig_monitor_fault f)
     case IG_MONITOR_FAULT_CFG_STARTUP: n = "cfg_startup_cycles"; break;
     case IG_MONITOR_FAULT_CFG_PAYLOAD: n = "cfg_payload"; break;
     case IG_MONITOR_FAULT_CFG_DIRECTION: n = "cfg_direction_eps_m_s"; break;
+    case IG_MONITOR_FAULT_CFG_SURFACE: n = "cfg_surface"; break;
     default: n = "unknown"; break;
     }
     return n;

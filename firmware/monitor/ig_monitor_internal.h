@@ -16,10 +16,8 @@
  * (tests/property/test_monitor_safety.c). Errs low: alpha is reduced. */
 #define IG_MONITOR_SPEED_MARGIN_REL 1.0e-4f
 
-/* Relative inflation of the reflected mass this module computes itself
- * (the heaviest direction between two directions), so float rounding never
- * makes it lighter than the double value. */
-#define IG_MONITOR_MASS_MARGIN_REL 1.0e-3f
+/* Reflected masses, energy roots and capsule speeds carry rbd's one margin
+ * constant (IG_RBD_REFLECT_MARGIN_REL, models/rbd/ig_rbd_reflect.h). */
 
 /* Allowed speed reported for a point no guarded region applies to. */
 #define IG_MONITOR_V_UNLIMITED_M_S 100.0f
@@ -66,13 +64,41 @@ typedef struct {
     uint8_t binding_contact[IG_REGION_COUNT]; /* contact case giving v_region */
     int8_t limiting_region;
     uint8_t region_active_mask;
+    uint8_t fast_end;     /* capsules: 0 = end a, 1 = end b moves faster (command) */
     float alpha;
 } ig_monitor_point_eval;
 
-/* Evaluates point p of the current rbd state (s->rbd must be updated) for
- * the measured velocity dq_meas and the command dq_cmd. */
-void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_meas[IG_MAX_JOINTS],
-                           const float dq_cmd[IG_MAX_JOINTS], ig_monitor_point_eval *e);
+/* What one cycle shares between every point and capsule: link twists and
+ * energy roots of the measured and commanded motion (models/rbd), the
+ * energy root the joint acceleration limits can add within the window,
+ * the allowance and the heaviest mass the basis has data for. */
+typedef struct {
+    ig_rbd_twists_f t_meas;
+    ig_rbd_twists_f t_cmd;
+    float root_meas[IG_MAX_JOINTS];
+    float root_cmd[IG_MAX_JOINTS];
+    float root_acc[IG_MAX_JOINTS];
+    float window_s;
+    float allowance_m_s;
+    float m_max_kg;
+} ig_monitor_cycle;
+
+/* Fills cy for the current rbd state (s->rbd valid). */
+void ig_monitor_prepare_cycle(const ig_monitor_state *s, const float dq_meas[IG_MAX_JOINTS],
+                              const float dq_cmd[IG_MAX_JOINTS], ig_monitor_cycle *cy);
+
+/* Evaluates named point p of the current rbd state for the measured
+ * velocity dq_meas and the command dq_cmd: mass = the lighter of the
+ * directional bound (command, measured, the arc between, or the worst
+ * direction) and the energy bound (docs/monitor.md). */
+void ig_monitor_eval_point(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t p,
+                           const float dq_meas[IG_MAX_JOINTS], const float dq_cmd[IG_MAX_JOINTS],
+                           ig_monitor_point_eval *e);
+
+/* Evaluates capsule c of the surface: speed bounds over its surface and the
+ * energy bound of its link. */
+void ig_monitor_eval_capsule(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t c,
+                             ig_monitor_point_eval *e);
 
 /* Allowed impact speed for mass m and region r over the guarded contact
  * cases, by the configured basis (errs low). */
@@ -109,7 +135,7 @@ float ig_monitor_predicted_force_case(const ig_monitor_config *cfg, ig_region r,
  * unit vectors u1 and u2 (the shorter arc: the directions a linear
  * transition from one velocity to the other passes through), given
  * Lambda_v^-1 as ig_rbd_state stores it (xx yy zz xy xz yz, 1/kg).
- * Inflated by IG_MONITOR_MASS_MARGIN_REL, floored/capped at
+ * Inflated by IG_RBD_REFLECT_MARGIN_REL, floored/capped at
  * IG_RBD_MASS_CAP_KG. Exposed for the tests. */
 float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const float u2[3]);
 

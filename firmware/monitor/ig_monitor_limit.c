@@ -7,6 +7,7 @@
 #include "models/core/ig_assert.h"
 #include "models/core/ig_math.h"
 #include "models/iso15066/ig_iso15066.h"
+#include "models/rbd/ig_rbd_reflect.h"
 
 #include <float.h>
 
@@ -20,87 +21,11 @@ void ig_monitor_zero_bytes(void *p, size_t n)
     }
 }
 
-static inline float quad_form(const float a[6], const float u[3])
-{
-    /* u^T A u with A stored as xx yy zz xy xz yz */
-    return (a[0] * u[0] * u[0]) + (a[1] * u[1] * u[1]) + (a[2] * u[2] * u[2]) +
-           (2.0f * ((a[3] * u[0] * u[1]) + (a[4] * u[0] * u[2]) + (a[5] * u[1] * u[2])));
-}
-
-static inline float bilinear(const float a[6], const float u[3], const float w[3])
-{
-    return (a[0] * u[0] * w[0]) + (a[1] * u[1] * w[1]) + (a[2] * u[2] * w[2]) +
-           (a[3] * ((u[0] * w[1]) + (u[1] * w[0]))) + (a[4] * ((u[0] * w[2]) + (u[2] * w[0]))) +
-           (a[5] * ((u[1] * w[2]) + (u[2] * w[1])));
-}
-
-static float mass_from_quad(float q)
-{
-    /* heavy side: shrink the form, floor it at 1/cap */
-    const float inv_cap = (float)(1.0 / IG_RBD_MASS_CAP_KG);
-    float qs = (q * (1.0f - IG_MONITOR_MASS_MARGIN_REL)) - (float)IG_RBD_FLOAT_ABS_MARGIN_PER_KG;
-    float m = (float)IG_RBD_MASS_CAP_KG;
-    if (ig_mon_finite(qs) && (qs > inv_cap)) {
-        m = 1.0f / qs;
-    }
-    return m;
-}
-
-/* The arc mass (see ig_monitor_arc_mass_kg), and on the side the masses
- * along u1 and along u2 alone (the same margins; each <= the arc mass). */
-static float arc_masses(const float lambda_inv[6], const float u1[3], const float u2[3], float *m_u1, float *m_u2)
-{
-    float d = (u1[0] * u2[0]) + (u1[1] * u2[1]) + (u1[2] * u2[2]);
-    float e2[3];
-    e2[0] = u2[0] - (d * u1[0]);
-    e2[1] = u2[1] - (d * u1[1]);
-    e2[2] = u2[2] - (d * u1[2]);
-    float s = ig_sqrt_f((e2[0] * e2[0]) + (e2[1] * e2[1]) + (e2[2] * e2[2]));
-    float qa = quad_form(lambda_inv, u1);
-    float q2 = quad_form(lambda_inv, u2);
-    float qmin = ig_mon_min(qa, q2);
-    *m_u1 = mass_from_quad(qa);
-    *m_u2 = mass_from_quad(q2);
-    /* the fixed cost path is taken every time; only the selection depends on the data */
-    float inv_s = (s > 1.0e-3f) ? (1.0f / s) : 0.0f;
-    e2[0] *= inv_s;
-    e2[1] *= inv_s;
-    e2[2] *= inv_s;
-    float b = bilinear(lambda_inv, u1, e2);
-    float c = quad_form(lambda_inv, e2);
-    float half_diff = 0.5f * (qa - c);
-    float rad = ig_sqrt_f((half_diff * half_diff) + (b * b));
-    float lmin = (0.5f * (qa + c)) - rad;
-    /* eigenvector of [[qa, b], [b, c]] for lmin: take the better-conditioned form */
-    float w1a = b;
-    float w2a = lmin - qa;
-    float w1b = lmin - c;
-    float w2b = b;
-    bool use_a = ((w1a * w1a) + (w2a * w2a)) >= ((w1b * w1b) + (w2b * w2b));
-    float w1 = use_a ? w1a : w1b;
-    float w2 = use_a ? w2a : w2b;
-    bool inside = false;
-    if ((s > 1.0e-3f) && (((w1 * w1) + (w2 * w2)) > 0.0f)) {
-        /* u2 = (d, s) in the (u1, e2) basis; w = alpha*u1 + beta*u2 */
-        float beta = w2 / s;
-        float alpha = w1 - (beta * d);
-        inside = ((alpha >= 0.0f) && (beta >= 0.0f)) || ((alpha <= 0.0f) && (beta <= 0.0f));
-    } else if ((s > 1.0e-3f) && (rad <= 0.0f)) {
-        inside = true; /* isotropic in the plane: every direction is the same */
-    } else {
-        inside = false;
-    }
-    if (inside) {
-        qmin = ig_mon_min(qmin, lmin);
-    }
-    return mass_from_quad(qmin);
-}
-
 float ig_monitor_arc_mass_kg(const float lambda_inv[6], const float u1[3], const float u2[3])
 {
     float m1;
     float m2;
-    return arc_masses(lambda_inv, u1, u2, &m1, &m2);
+    return ig_rbd_arc_masses_f(lambda_inv, u1, u2, &m1, &m2);
 }
 
 static float sat_mul(float a, float b)
@@ -435,60 +360,208 @@ void ig_monitor_point_forces(const ig_monitor_state *s, const ig_monitor_point_e
     }
 }
 
-/* va = J dq_a and vb = J dq_b for point p in one pass over its Jacobian
- * (s->rbd.point_jv, columns 0..point_link): the same sums in the same
- * order as ig_rbd_point_velocity_f, so the same values; an invalid state
- * or point is a programming error (IG_ASSERT, zeros), as there. */
-static void point_velocities(const ig_rbd_state_f *rbd, uint8_t p, const float dq_a[IG_MAX_JOINTS],
-                             const float dq_b[IG_MAX_JOINTS], float va[3], float vb[3])
-{
-    float a0 = 0.0f;
-    float a1 = 0.0f;
-    float a2 = 0.0f;
-    float b0 = 0.0f;
-    float b1 = 0.0f;
-    float b2 = 0.0f;
-    const bool ok = rbd->valid && (p < rbd->n_points) && ((uint32_t)p < (uint32_t)IG_MAX_POINTS);
-    IG_ASSERT(ok);
-    if (ok) {
-        const uint32_t k = (uint32_t)rbd->point_link[p];
-        const float *j0 = rbd->point_jv[p][0];
-        const float *j1 = rbd->point_jv[p][1];
-        const float *j2 = rbd->point_jv[p][2];
-        for (uint32_t j = 0u; (j <= k) && (j < (uint32_t)IG_MAX_JOINTS); j++) {
-            const float da = dq_a[j];
-            const float db = dq_b[j];
-            a0 += j0[j] * da;
-            a1 += j1[j] * da;
-            a2 += j2[j] * da;
-            b0 += j0[j] * db;
-            b1 += j1[j] * db;
-            b2 += j2[j] * db;
-        }
-    }
-    va[0] = a0;
-    va[1] = a1;
-    va[2] = a2;
-    vb[0] = b0;
-    vb[1] = b1;
-    vb[2] = b2;
-}
-
 static float norm3(const float v[3])
 {
     return ig_sqrt_f((v[0] * v[0]) + (v[1] * v[1]) + (v[2] * v[2]));
 }
 
-void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_meas[IG_MAX_JOINTS],
-                           const float dq_cmd[IG_MAX_JOINTS], ig_monitor_point_eval *e)
+void ig_monitor_prepare_cycle(const ig_monitor_state *s, const float dq_meas[IG_MAX_JOINTS],
+                               const float dq_cmd[IG_MAX_JOINTS], ig_monitor_cycle *cy)
 {
     const ig_monitor_config *cfg = &s->cfg;
-    const float window_s = cfg->cycle_s + cfg->latency_s;
-    point_velocities(&s->rbd, p, dq_meas, dq_cmd, e->v_meas_m_s, e->v_cmd_m_s);
+    cy->window_s = cfg->cycle_s + cfg->latency_s;
+    /* what a point can gain before the clamp takes effect */
+    cy->allowance_m_s = cfg->cart_accel_max_m_s2 * cy->window_s;
+    ig_rbd_link_twists_f(&s->model, &s->rbd, dq_meas, &cy->t_meas);
+    ig_rbd_link_twists_f(&s->model, &s->rbd, dq_cmd, &cy->t_cmd);
+    ig_rbd_link_energy_roots_f(&s->rbd, dq_meas, cy->root_meas);
+    ig_rbd_link_energy_roots_f(&s->rbd, dq_cmd, cy->root_cmd);
+    ig_rbd_accel_energy_roots_f(&s->surface, &s->rbd, cy->window_s, cy->root_acc);
+    /* the heaviest mass the basis has data for: the map's extrapolation
+     * limit; ISO's closed form holds at any mass (up to the rbd cap) */
+    const bool map_used = (cfg->basis != IG_MONITOR_BASIS_ISO) && (cfg->map != NULL);
+    cy->m_max_kg = map_used ? s->grid_mass_kg[IG_MONITOR_MASS_GRID - 1u] : (float)IG_RBD_MASS_CAP_KG;
+}
+
+/* m*(a) = E_w(a) / V(a)^2 for the scale a: E_w(a) = (a sc + sd)^2 bounds
+ * m v^2 of every point of the element under the scaled command within the
+ * window, V(a) = a vc + allowance its impact speed (docs/monitor.md, "What
+ * the arm can bring"). Every (mass, speed) pair with speed <= V and
+ * mass speed^2 <= E_w is bounded by the corner (m*, V): the force is
+ * non-decreasing in mass and in speed and, at a fixed energy,
+ * non-increasing in mass. A measured motion faster than the command is not
+ * the clamp's to change this cycle: supervision watches it (overspeed). */
+static float energy_mass_at(float a, float sc, float sd, float vc, float allowance)
+{
+    const float num = (a * sc) + sd;
+    const float den = (a * vc) + allowance;
+    const float r = (den > 1.0e-9f) ? (num / den) : 1.0e9f;
+    /* (1 + margin) on the square for the float products above */
+    const float m = (r * r) * (1.0f + (float)IG_RBD_REFLECT_MARGIN_REL);
+    return ig_mon_finite(m) ? ig_mon_min(m, 1.0e12f) : 1.0e12f;
+}
+
+typedef struct {
+    float v_allowed;
+    int8_t lim_region;
+    uint8_t active_mask;
+    uint32_t idx;
+    float mass;
+    bool beyond;
+    float v_region[IG_REGION_COUNT];
+    uint8_t bind[IG_REGION_COUNT];
+} mass_limit;
+
+/* Allowed speed per region at mass m_in (zones of named point zone_p with
+ * z and reach; -1: every region applies). Beyond the basis' mass range the
+ * lookup is made at m_max (the caller adds the energy condition). */
+static void limit_at_mass(const ig_monitor_state *s, const ig_monitor_cycle *cy, int32_t zone_p, float z, float reach,
+                          float m_in, mass_limit *ml)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    ml->beyond = !(m_in <= cy->m_max_kg); /* true for NaN */
+    const float m = ml->beyond ? cy->m_max_kg : ig_mon_max(m_in, 1.0e-3f);
+    ml->mass = m;
+    const uint32_t idx = mass_index(s, m); /* once for every region */
+    ml->idx = idx;
+    const bool map_only = (cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL);
+    const uint32_t row = ((m > 0.0f) && (idx < IG_MONITOR_MASS_GRID)) ? idx : IG_MONITOR_MASS_GRID;
+    float v_allowed = IG_MONITOR_V_UNLIMITED_M_S;
+    int8_t lim_region = -1;
+    uint8_t active_mask = 0u;
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        bool in_zone = true;
+        if (zone_p >= 0) {
+            const ig_monitor_zone *zn = &cfg->zone[zone_p][r];
+            in_zone = (!zn->enabled) || (((z + reach) >= zn->z_min_m) && ((z - reach) <= zn->z_max_m));
+        }
+        const bool active = cfg->region_guarded[r] && in_zone;
+        float vr = IG_MONITOR_V_UNLIMITED_M_S;
+        uint8_t bind = 0u;
+        if (cfg->region_guarded[r]) {
+            if (map_only) {
+                vr = s->grid_v_min_m_s[r][row];
+                bind = s->grid_binding_contact[r][row];
+            } else {
+                vr = allowed_speed_at(s, (ig_region)r, m, idx, &bind);
+            }
+        }
+        ml->v_region[r] = vr;
+        ml->bind[r] = bind;
+        if (active) {
+            active_mask = (uint8_t)(active_mask | (uint8_t)(1u << r));
+            if (vr < v_allowed) {
+                v_allowed = vr;
+                lim_region = (int8_t)r;
+            }
+        }
+    }
+    ml->v_allowed = v_allowed;
+    ml->lim_region = lim_region;
+    ml->active_mask = active_mask;
+}
+
+/* The scale for a commanded speed vc: a vc (1 + margin) + allowance <= v_allowed;
+ * beyond the mass range also the energy at m_max:
+ * max(a sc, sm) + sd <= sqrt(m_max) v_allowed(m_max). */
+static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cmd_dir, float vc, float sc, float sm,
+                       float sd)
+{
+    const float headroom = ml->v_allowed - cy->allowance_m_s;
+    const float need = vc * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
+    float alpha = 1.0f;
+    if (cmd_dir && (headroom <= 0.0f)) {
+        alpha = 0.0f;
+    } else if (cmd_dir && (need > headroom)) {
+        alpha = headroom / need; /* need > headroom > 0 */
+    } else {
+        alpha = 1.0f;
+    }
+    if (cmd_dir && ml->beyond && (ml->active_mask != 0u)) {
+        const float root_limit = ig_sqrt_f(cy->m_max_kg) * ml->v_allowed;
+        const float sc_m = sc * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
+        float alpha_e = 1.0f;
+        if ((sm + sd) >= root_limit) {
+            alpha_e = 0.0f;
+        } else if (sc_m > (root_limit - sd)) {
+            alpha_e = (root_limit - sd) / sc_m;
+        } else {
+            alpha_e = 1.0f;
+        }
+        alpha = ig_mon_min(alpha, alpha_e);
+    }
+    return ig_mon_min(ig_mon_max(alpha, 0.0f), 1.0f);
+}
+
+/* The element's mass, allowed speed and alpha. m*(a) is linear-fractional
+ * in a, so monotone, and its largest value over [a, 1] is max(m*(a),
+ * m*(1)). Three candidates, each valid for the scale it gives: alpha1 from
+ * m*(1) (valid when m*(alpha1) <= m*(1)); alpha0 from max(m*(0), m*(1))
+ * (valid for every scale); alpha2 from max(m*(alpha0), m*(1)) (valid when
+ * alpha2 >= alpha0). The largest valid one is taken; all three are
+ * computed every cycle (fixed cost). m_dir: a directional bound on the
+ * mass (named points), or a huge value (capsules). */
+static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy, int32_t zone_p, float m_dir, float sc,
+                          float sd, ig_monitor_point_eval *e)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    const bool cmd_dir = e->speed_cmd_m_s > cfg->direction_eps_m_s;
+    const float vc = e->speed_cmd_m_s;
+    const float A = cy->allowance_m_s;
+    float z = 0.0f;
+    float reach = 0.0f;
+    if (zone_p >= 0) {
+        /* height zones: the point's sphere plus what it can travel in the window */
+        z = s->rbd.point_pos_m[zone_p][2];
+        reach = s->point_radius_m[zone_p] + cfg->zone_margin_m +
+                ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + A) * cy->window_s);
+    }
+    const float m1 = ig_mon_min(m_dir, energy_mass_at(1.0f, sc, sd, vc, A));
+    const float m0 = ig_mon_max(ig_mon_min(m_dir, energy_mass_at(0.0f, sc, sd, vc, A)), m1);
+    mass_limit l1;
+    mass_limit l0;
+    mass_limit l2;
+    limit_at_mass(s, cy, zone_p, z, reach, m1, &l1);
+    limit_at_mass(s, cy, zone_p, z, reach, m0, &l0);
+    const float a1 = alpha_for(cy, &l1, cmd_dir, vc, sc, 0.0f, sd);
+    const float a0 = alpha_for(cy, &l0, cmd_dir, vc, sc, 0.0f, sd);
+    const float m2 = ig_mon_max(ig_mon_min(m_dir, energy_mass_at(a0, sc, sd, vc, A)), m1);
+    limit_at_mass(s, cy, zone_p, z, reach, m2, &l2);
+    const float a2 = alpha_for(cy, &l2, cmd_dir, vc, sc, 0.0f, sd);
+    const bool v1 = ig_mon_min(m_dir, energy_mass_at(a1, sc, sd, vc, A)) <= m1;
+    const bool v2 = a2 >= a0;
+    const mass_limit *ml = &l0;
+    float alpha = a0;
+    if (v2 && (a2 > alpha)) {
+        ml = &l2;
+        alpha = a2;
+    }
+    if (v1 && (a1 > alpha)) {
+        ml = &l1;
+        alpha = a1;
+    }
+    e->mass_kg = ml->mass;
+    e->mass_index = ml->idx;
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        e->v_region_m_s[r] = ml->v_region[r];
+        e->binding_contact[r] = ml->bind[r];
+    }
+    e->v_allowed_m_s = ml->v_allowed;
+    e->limiting_region = ml->lim_region;
+    e->region_active_mask = ml->active_mask;
+    e->alpha = alpha;
+}
+
+void ig_monitor_eval_point(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t p,
+                           const float dq_meas[IG_MAX_JOINTS], const float dq_cmd[IG_MAX_JOINTS],
+                           ig_monitor_point_eval *e)
+{
+    const ig_monitor_config *cfg = &s->cfg;
+    ig_rbd_point_velocities_f(&s->rbd, p, dq_meas, dq_cmd, e->v_meas_m_s, e->v_cmd_m_s);
     e->speed_meas_m_s = norm3(e->v_meas_m_s);
     e->speed_cmd_m_s = norm3(e->v_cmd_m_s);
-    /* what the point can gain before the clamp takes effect */
-    e->allowance_m_s = cfg->cart_accel_max_m_s2 * window_s;
+    e->allowance_m_s = cy->allowance_m_s;
+    e->fast_end = 0u;
 
     bool cmd_dir = e->speed_cmd_m_s > cfg->direction_eps_m_s;
     bool meas_dir = e->speed_meas_m_s > cfg->direction_eps_m_s;
@@ -508,77 +581,74 @@ void ig_monitor_eval_point(const ig_monitor_state *s, uint8_t p, const float dq_
         u2[1] = e->v_meas_m_s[1] * im;
         u2[2] = e->v_meas_m_s[2] * im;
     }
-    /* The masses along the command (u1) and along the measured motion
-     * (u2) come with the arc's: 1 / (u^T Lambda_v^-1 u) of the unit
-     * directions, shrunk by the same float margins as
-     * ig_rbd_reflected_mass_along_f (IG_MONITOR_MASS_MARGIN_REL and
-     * IG_RBD_FLOAT_ABS_MARGIN_PER_KG, far above the few ulp the
-     * normalisation adds; never lighter than the double value: tested
-     * end to end by tests/property/test_monitor_safety_*.c). */
+    /* The masses along the command (u1) and along the measured motion (u2)
+     * come with the arc's (ig_rbd_arc_masses_f: heavy side, the one margin
+     * constant). */
     float m_cmd = 0.0f;
     float m_meas = 0.0f;
-    float m_arc = arc_masses(s->rbd.lambda_inv[p], u1, u2, &m_cmd, &m_meas);
+    float m_arc = ig_rbd_arc_masses_f(s->rbd.lambda_inv[p], u1, u2, &m_cmd, &m_meas);
     /* both known: the transition from the measured to the commanded
      * velocity sweeps the arc between them (its mass is at least both
      * end masses); none known: the heaviest */
-    float m = (cmd_dir && meas_dir) ? ig_mon_max(ig_mon_max(m_cmd, m_meas), m_arc)
-                                    : (cmd_dir ? m_cmd : (meas_dir ? m_meas : m_worst));
-    e->mass_kg = m;
+    const float m_dir = (cmd_dir && meas_dir) ? ig_mon_max(ig_mon_max(m_cmd, m_meas), m_arc)
+                                              : (cmd_dir ? m_cmd : (meas_dir ? m_meas : m_worst));
+    /* what the arm can bring to the point: the energy bound of its link */
+    const uint32_t k = (uint32_t)s->rbd.point_link[p];
+    const float sc = cy->root_cmd[k];
+    const float sd = cy->root_acc[k];
+    limit_element(s, cy, (int32_t)p, m_dir, sc, sd, e);
+}
 
-    /* height zones: the point's sphere plus what it can travel in the window */
-    const float z = s->rbd.point_pos_m[p][2];
-    const float reach = s->point_radius_m[p] + cfg->zone_margin_m +
-                        ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + e->allowance_m_s) * window_s);
-    const uint32_t idx = mass_index(s, m); /* once for every region */
-    e->mass_index = idx;
-    /* MAP basis: each region's allowed speed and binding contact case is one
-     * read of the contact-reduced table (what allowed_speed_at returns for
-     * it), the row chosen once for all regions */
-    const bool map_only = (cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL);
-    const uint32_t row = ((m > 0.0f) && (idx < IG_MONITOR_MASS_GRID)) ? idx : IG_MONITOR_MASS_GRID;
-    float v_allowed = IG_MONITOR_V_UNLIMITED_M_S;
-    int8_t lim_region = -1;
-    uint8_t active_mask = 0u;
-    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
-        const ig_monitor_zone *zn = &cfg->zone[p][r];
-        bool in_zone = (!zn->enabled) || (((z + reach) >= zn->z_min_m) && ((z - reach) <= zn->z_max_m));
-        bool active = cfg->region_guarded[r] && in_zone;
-        float vr = IG_MONITOR_V_UNLIMITED_M_S;
-        uint8_t bind = 0u;
-        if (cfg->region_guarded[r]) {
-            if (map_only) {
-                vr = s->grid_v_min_m_s[r][row];
-                bind = s->grid_binding_contact[r][row];
-            } else {
-                vr = allowed_speed_at(s, (ig_region)r, m, idx, &bind);
-            }
-        }
-        e->v_region_m_s[r] = vr;
-        e->binding_contact[r] = bind;
-        if (active) {
-            active_mask = (uint8_t)(active_mask | (uint8_t)(1u << r));
-            if (vr < v_allowed) {
-                v_allowed = vr;
-                lim_region = (int8_t)r;
-            }
-        }
+void ig_monitor_eval_capsule(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t c,
+                             ig_monitor_point_eval *e)
+{
+    float a[3];
+    float b[3];
+    uint8_t fast_cmd = 0u;
+    ig_rbd_capsule_ends_f(&s->surface, &s->rbd, c, a, b);
+    e->speed_meas_m_s = ig_rbd_capsule_speed_bound_f(&s->surface, c, a, b, &cy->t_meas, NULL);
+    e->speed_cmd_m_s = ig_rbd_capsule_speed_bound_f(&s->surface, c, a, b, &cy->t_cmd, &fast_cmd);
+    e->fast_end = fast_cmd;
+    e->allowance_m_s = cy->allowance_m_s;
+    for (uint32_t i = 0u; i < 3u; i++) {
+        e->v_meas_m_s[i] = 0.0f; /* directions are not used for a capsule */
+        e->v_cmd_m_s[i] = 0.0f;
     }
-    e->v_allowed_m_s = v_allowed;
-    e->limiting_region = lim_region;
-    e->region_active_mask = active_mask;
+    const uint32_t k = (uint32_t)s->surface.link[c];
+    const float sc = cy->root_cmd[k];
+    const float sd = cy->root_acc[k];
+    limit_element(s, cy, -1, 1.0e12f, sc, sd, e);
+}
 
-    /* the point's scale: alpha*|v_cmd|*(1+margin) + allowance <= v_allowed */
-    float headroom = v_allowed - e->allowance_m_s;
-    float need = e->speed_cmd_m_s * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
-    /* no commanded motion of this point (<= direction_eps_m_s): no alpha
-     * changes its speed, alpha 1 (the measured speed is supervised) */
-    float alpha = 1.0f;
-    if (cmd_dir && (headroom <= 0.0f)) {
-        alpha = 0.0f;
-    } else if (cmd_dir && (need > headroom)) {
-        alpha = headroom / need; /* need > headroom > 0 */
-    } else {
-        alpha = 1.0f;
+uint8_t ig_monitor_surface_speeds(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS],
+                                  float speed_m_s[IG_MAX_CAPSULES])
+{
+    uint8_t n = 0u;
+    const bool ok = (s != NULL) && s->initialised && s->rbd.valid && (dq != NULL);
+    static ig_rbd_twists_f t; /* not reentrant, like the step's callers */
+    if (ok) {
+        ig_rbd_link_twists_f(&s->model, &s->rbd, dq, &t);
+        n = s->surface.n_capsules;
     }
-    e->alpha = ig_mon_min(ig_mon_max(alpha, 0.0f), 1.0f);
+    for (uint32_t c = 0u; c < (uint32_t)IG_MAX_CAPSULES; c++) {
+        float v = 0.0f;
+        if (c < (uint32_t)n) {
+            float a[3];
+            float b[3];
+            ig_rbd_capsule_ends_f(&s->surface, &s->rbd, (uint8_t)c, a, b);
+            v = ig_rbd_capsule_speed_bound_f(&s->surface, (uint8_t)c, a, b, &t, NULL);
+        }
+        speed_m_s[c] = v;
+    }
+    return n;
+}
+
+const char *ig_monitor_capsule_name(const ig_monitor_state *s, uint8_t c)
+{
+    const char *n = "";
+    if ((s != NULL) && s->initialised && (c < s->surface.n_capsules) && ((uint32_t)c < (uint32_t)IG_MAX_CAPSULES) &&
+        (s->surface.name[c] != NULL)) {
+        n = s->surface.name[c];
+    }
+    return n;
 }

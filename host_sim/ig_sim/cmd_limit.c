@@ -25,6 +25,7 @@
 #include "models/rbd/ig_robot.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -125,7 +126,77 @@ static int parse_list(const char *s, double *out, int max)
     return n;
 }
 
-static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, const ig_monitor_outputs *o, int deciding)
+/* "link7a at s=1" etc.: the limiting element of the whole surface */
+static const char *limiting_element(const ig_robot_desc *d, const ig_monitor_state *st, const ig_monitor_outputs *o,
+                                    char *buf, size_t len)
+{
+    if (o->limiting_point >= 0) {
+        (void)snprintf(buf, len, "%s", d->points[o->limiting_point].name);
+    } else if (o->limiting_capsule >= 0) {
+        (void)snprintf(buf, len, "%s at s=%.0f", ig_monitor_capsule_name(st, (uint8_t)o->limiting_capsule),
+                       (double)o->limiting_capsule_s);
+    } else {
+        (void)snprintf(buf, len, "none");
+    }
+    return buf;
+}
+
+static void print_json_capsules(const ig_monitor_state *st, const ig_monitor_config *cfg, const ig_monitor_outputs *o)
+{
+    (void)cfg;
+    printf("  \"limiting_capsule\": ");
+    if (o->limiting_capsule >= 0) {
+        printf("{\"name\": \"%s\", \"s\": %.9g},\n", ig_monitor_capsule_name(st, (uint8_t)o->limiting_capsule),
+               (double)o->limiting_capsule_s);
+    } else {
+        printf("null,\n");
+    }
+    printf("  \"capsules\": [\n");
+    for (int c = 0; c < (int)o->n_capsules; c++) {
+        const ig_monitor_capsule_out *co = &o->capsule[c];
+        printf("    {\"name\": \"%s\", \"speed_meas_m_s\": %.9g, \"speed_cmd_m_s\": %.9g, \"impact_speed_m_s\": %.9g, "
+               "\"mass_kg\": %.9g, \"v_allowed_m_s\": %.9g, \"alpha\": %.9g, \"fast_s\": %.9g, \"limiting_region\": ",
+               ig_monitor_capsule_name(st, (uint8_t)c), (double)co->speed_meas_m_s, (double)co->speed_cmd_m_s,
+               (double)co->impact_speed_m_s, (double)co->mass_kg, (double)co->v_allowed_m_s, (double)co->alpha,
+               (double)co->fast_s);
+        if (co->limiting_region >= 0) {
+            printf("\"%s\"}", region_name(co->limiting_region));
+        } else {
+            printf("null}");
+        }
+        printf("%s\n", (c + 1 < (int)o->n_capsules) ? "," : "");
+    }
+    printf("  ],\n");
+}
+
+/* a predicted force: a number, or null when it is not a finite prediction
+ * (beyond the map: the monitor stops there, there is no force to print) */
+static void json_force(float f)
+{
+    if (isfinite(f) && (f < 0.5f * FLT_MAX)) {
+        printf("%.9g", (double)f);
+    } else {
+        printf("null");
+    }
+}
+
+/* per region forces: null where not guarded or not a finite prediction */
+static void json_force_regions(const ig_monitor_config *cfg, const float v[IG_REGION_COUNT])
+{
+    printf("{");
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        printf("%s\"%s\": ", (r > 0) ? ", " : "", region_name(r));
+        if (cfg->region_guarded[r]) {
+            json_force(v[r]);
+        } else {
+            printf("null");
+        }
+    }
+    printf("}");
+}
+
+static void print_json(const ig_robot_desc *d, const ig_monitor_state *st, const ig_monitor_config *cfg,
+                       const ig_monitor_outputs *o, int deciding)
 {
     printf("{\n  \"robot\": \"%s\",\n", d->name);
     printf("  \"region_guarded\": {");
@@ -136,6 +207,20 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, con
     printf("  \"state\": \"%s\",\n  \"fault\": \"%s\",\n", ig_monitor_state_name(o->state), ig_monitor_fault_name(o->fault));
     printf("  \"stop_output\": %s,\n", o->stop_output ? "true" : "false");
     printf("  \"alpha\": %.9g,\n", (double)o->alpha);
+    char el[64];
+    printf("  \"limiting_element\": \"%s\",\n", limiting_element(d, st, o, el, sizeof el));
+    if (o->limiting_capsule >= 0) {
+        const ig_monitor_capsule_out *lc = &o->capsule[o->limiting_capsule];
+        printf("  \"limiting_element_v_allowed_m_s\": %.9g,\n  \"limiting_element_impact_speed_m_s\": %.9g,\n",
+               (double)lc->v_allowed_m_s, (double)lc->impact_speed_m_s);
+    } else if (o->limiting_point >= 0) {
+        const ig_monitor_point_out *lp = &o->point[o->limiting_point];
+        printf("  \"limiting_element_v_allowed_m_s\": %.9g,\n  \"limiting_element_impact_speed_m_s\": %.9g,\n",
+               (double)lp->v_allowed_m_s, (double)lp->impact_speed_m_s);
+    } else {
+        printf("  \"limiting_element_v_allowed_m_s\": null,\n  \"limiting_element_impact_speed_m_s\": null,\n");
+    }
+    print_json_capsules(st, cfg, o);
     printf("  \"limiting_point\": %s%s%s,\n", (o->limiting_point >= 0) ? "\"" : "",
            (o->limiting_point >= 0) ? d->points[o->limiting_point].name : "null", (o->limiting_point >= 0) ? "\"" : "");
     if (o->limiting_region >= 0) {
@@ -151,7 +236,7 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, con
     printf(",\n");
     printf("  \"impact_speed_m_s\": %.9g,\n", (double)dp->impact_speed_m_s);
     printf("  \"predicted_force_N\": ");
-    json_regions(cfg, o->predicted_force_N);
+    json_force_regions(cfg, o->predicted_force_N);
     printf(",\n  \"payload_status\": %d,\n  \"payload_mass_kg\": %.9g,\n", (int)o->payload_status,
            (double)o->payload_mass_kg);
     printf("  \"dq_out_rad_s\": [");
@@ -181,7 +266,7 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, con
                    (((po->region_active_mask >> r) & 1u) != 0u) ? "true" : "false");
         }
         printf("}, \"predicted_force_N\": ");
-        json_regions(cfg, po->predicted_force_N);
+        json_force_regions(cfg, po->predicted_force_N);
         printf(", \"force_limit_N\": ");
         json_regions(cfg, po->force_limit_N);
         printf(", \"allowed_speed_m_s\": ");
@@ -191,12 +276,16 @@ static void print_json(const ig_robot_desc *d, const ig_monitor_config *cfg, con
     printf("  ]\n}\n");
 }
 
-static void print_text(const ig_robot_desc *d, const ig_monitor_config *cfg, const ig_monitor_outputs *o, int deciding)
+static void print_text(const ig_robot_desc *d, const ig_monitor_state *st, const ig_monitor_config *cfg,
+                       const ig_monitor_outputs *o, int deciding)
 {
+    char el[64];
     printf("robot %s: state %s, fault %s, stop output %s\n", d->name, ig_monitor_state_name(o->state),
            ig_monitor_fault_name(o->fault), o->stop_output ? "asserted" : "released");
     printf("alpha %.6f  limiting point %s  limiting region %s\n", (double)o->alpha,
            (o->limiting_point >= 0) ? d->points[o->limiting_point].name : "none", region_name(o->limiting_region));
+    printf("limiting element %s (of %d named points and %d capsules)\n", limiting_element(d, st, o, el, sizeof el),
+           (int)d->n_points, (int)o->n_capsules);
     char lim[32];
     printf("deciding point %s: reflected mass %.4f kg, v_allowed %s m/s\n", d->points[deciding].name,
            (double)o->point[deciding].reflected_mass_kg, text_limit(&o->point[deciding], lim, sizeof lim));
@@ -236,6 +325,15 @@ static void print_text(const ig_robot_desc *d, const ig_monitor_config *cfg, con
             }
         }
         printf("\n");
+    }
+    printf("%-10s %9s %9s %9s %9s %9s %6s  %-8s %s\n", "capsule", "m_kg", "v_meas", "v_cmd", "v_impact", "v_allow",
+           "alpha", "region", "fast end");
+    for (int c = 0; c < (int)o->n_capsules; c++) {
+        const ig_monitor_capsule_out *co = &o->capsule[c];
+        printf("%-10s %9.4f %9.4f %9.4f %9.4f %9.4f %6.4f  %-8s s=%.0f\n", ig_monitor_capsule_name(st, (uint8_t)c),
+               (double)co->mass_kg, (double)co->speed_meas_m_s, (double)co->speed_cmd_m_s,
+               (double)co->impact_speed_m_s, (double)co->v_allowed_m_s, (double)co->alpha,
+               region_name(co->limiting_region), (double)co->fast_s);
     }
 }
 
@@ -419,9 +517,9 @@ int ig_sim_cmd_limit(int argc, char **argv)
         deciding = out.limiting_point;
     }
     if (json) {
-        print_json(d, &cfg, &out, deciding);
+        print_json(d, &st, &cfg, &out, deciding);
     } else {
-        print_text(d, &cfg, &out, deciding);
+        print_text(d, &st, &cfg, &out, deciding);
     }
     return 0;
 }

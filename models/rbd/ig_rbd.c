@@ -37,6 +37,7 @@
  * Every loop runs over the model's joint/point counts (bounded by
  * IG_MAX_JOINTS / IG_MAX_POINTS); nothing depends on the data. */
 #include "models/rbd/ig_rbd.h"
+#include "models/rbd/ig_rbd_reflect.h"
 
 #include "models/core/ig_assert.h"
 #include "models/core/ig_math.h"
@@ -652,6 +653,35 @@ ig_status IG_SFX(ig_rbd_model_init)(rbd_model *m, const ig_robot_desc *d)
     store_last_link_d(m, NULL);
     return IG_OK;
 }
+
+#if defined(IG_REAL_DOUBLE)
+void ig_rbd_offset_to_aligned_d(const ig_robot_desc *d, uint8_t link, const double off[3], double out[3],
+                                uint8_t *link_out)
+{
+    /* the same re-expression ig_rbd_model_init applies to the points */
+    const uint32_t n = (uint32_t)d->n_joints;
+    if (link == (uint8_t)IG_LINK_FLANGE) {
+        double align[9];
+        double rfl[9];
+        double frl[9];
+        double pfl[3];
+        joint_alignment_d(&d->joints[n - 1u], align);
+        rpy_to_rot_d(d->flange_rpy_rad, rfl);
+        mat3_tmul_d(align, rfl, frl);
+        mat3_tvec_d(align, d->flange_xyz_m, pfl);
+        mat3_vec_d(frl, off, out);
+        for (uint32_t k = 0u; k < 3u; k++) {
+            out[k] += pfl[k];
+        }
+        *link_out = (uint8_t)(n - 1u);
+    } else {
+        double align[9];
+        joint_alignment_d(&d->joints[link], align);
+        mat3_tvec_d(align, off, out);
+        *link_out = link;
+    }
+}
+#endif
 
 ig_status IG_SFX(ig_rbd_set_payload)(rbd_model *m, const ig_inertial *payload_or_NULL)
 {

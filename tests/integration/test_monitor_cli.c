@@ -51,9 +51,9 @@ static void test_json_has_every_decision(void)
     IG_CHECK(strstr(g_buf, "\"limiting_region\": \"nasal\"") != NULL ||
              strstr(g_buf, "\"limiting_region\": \"larynx\"") != NULL ||
              strstr(g_buf, "\"limiting_region\": \"chest\"") != NULL);
-    /* the limiting point's impact speed sits at its allowed speed */
-    double v_allowed = json_num(g_buf, "v_allowed_m_s");
-    double v_imp = json_num(g_buf, "impact_speed_m_s");
+    /* the limiting element's (point or capsule) impact speed sits at its allowed speed */
+    double v_allowed = json_num(g_buf, "limiting_element_v_allowed_m_s");
+    double v_imp = json_num(g_buf, "limiting_element_impact_speed_m_s");
     IG_CHECK_LE(v_imp, v_allowed);
     IG_CHECK_GE(v_imp, v_allowed * 0.995);
     /* dq_out = alpha * dq_cmd */

@@ -194,7 +194,9 @@ static void test_eval_mass_index_and_velocities(void)
                 ig_monitor_point_eval e;
                 float vm[3];
                 float vc[3];
-                ig_monitor_eval_point(&g_s, p, dqm, dqc, &e);
+                ig_monitor_cycle cy;
+                ig_monitor_prepare_cycle(&g_s, dqm, dqc, &cy);
+                ig_monitor_eval_point(&g_s, &cy, p, dqm, dqc, &e);
                 ig_rbd_point_velocity_f(&g_s.rbd, p, dqm, vm);
                 ig_rbd_point_velocity_f(&g_s.rbd, p, dqc, vc);
                 for (int k = 0; k < 3; k++) {

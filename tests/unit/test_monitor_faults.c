@@ -532,13 +532,18 @@ static void test_stop_envelope_violation_asserts_stop_output(void)
 }
 
 /* The overspeed threshold itself: with an allowance above every allowed
- * speed the clamp's target is 0, so the threshold is overspeed_tol_m_s. */
+ * speed the clamp's target is 0, so the threshold is overspeed_tol_m_s.
+ * The map basis: its allowed speeds never exceed its speed grid (3 m/s)
+ * whatever the mass, while ISO's closed form grows without bound for the
+ * light masses the energy bound gives a slow arm (issue 16). */
 static void test_overspeed_tolerance_boundary(void)
 {
     const float factors[2] = {0.99f, 1.01f};
     const bool expect_stop[2] = {false, true};
     for (int i = 0; i < 2; i++) {
         base_config();
+        g_cfg.basis = IG_MONITOR_BASIS_MAP;
+        g_cfg.map = ig_safety_map_default();
         g_cfg.cart_accel_max_m_s2 = 1000.0f; /* allowance 5 m/s */
         to_run();
         float probe[IG_MAX_JOINTS] = {0};
@@ -573,8 +578,9 @@ static void test_safe_stop_ramp_is_bounded_and_keeps_the_path(void)
     g_cfg.force_limit_N[IG_REGION_FRONTAL] = 1.0e5f;
     to_run();
     float cmd[IG_MAX_JOINTS] = {0};
-    cmd[0] = 0.2f;
-    cmd[3] = -0.1f;
+    /* slow enough that no capsule of the surface is clamped either */
+    cmd[0] = 0.1f;
+    cmd[3] = -0.05f;
     cycle_with(NULL, cmd);
     IG_CHECK_NEAR(g_out.alpha, 1.0, 1e-6);
     float last0 = g_out.dq_out_rad_s[0];

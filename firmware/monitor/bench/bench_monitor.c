@@ -75,9 +75,16 @@ static void models_part(void)
     memcpy(dq_cmd, g_in.dq_cmd_rad_s, sizeof dq_cmd);
     (void)ig_rbd_update_f(&g_s.model, g_in.q_rad, &g_s.rbd);
     float acc = 0.0f;
+    ig_monitor_cycle cy;
+    ig_monitor_prepare_cycle(&g_s, g_in.dq_rad_s, dq_cmd, &cy);
+    for (uint32_t c = 0u; c < (uint32_t)g_s.surface.n_capsules; c++) {
+        ig_monitor_point_eval e;
+        ig_monitor_eval_capsule(&g_s, &cy, (uint8_t)c, &e);
+        acc += e.alpha;
+    }
     for (uint32_t p = 0u; p < 3u && p < (uint32_t)g_cfg.robot->n_points; p++) {
         ig_monitor_point_eval e;
-        ig_monitor_eval_point(&g_s, (uint8_t)p, g_in.dq_rad_s, dq_cmd, &e);
+        ig_monitor_eval_point(&g_s, &cy, (uint8_t)p, g_in.dq_rad_s, dq_cmd, &e);
         /* the predicted forces as the step computes them */
         float f[IG_REGION_COUNT];
         float lim[IG_REGION_COUNT];
