@@ -609,10 +609,12 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
             e->limiting_region = -1;
             e->alpha = 0.0f;
         }
-        if (e->alpha < alpha) {
-            alpha = e->alpha;
-            lim_capsule = (int8_t)c;
-            lim_point = -1;
+        if ((((uint32_t)cfg->capsule_mask >> c) & 1u) != 0u) {
+            if (e->alpha < alpha) {
+                alpha = e->alpha;
+                lim_capsule = (int8_t)c;
+                lim_point = -1;
+            }
         }
     }
 

@@ -222,6 +222,7 @@ typedef struct {
      * (models/rbd/ig_surface.h): every capsule is bounded every cycle
      * besides the named points. NULL: the default along the skeleton. */
     const ig_surface_desc *surface;
+    uint16_t capsule_mask;            /* bit c: monitor capsule c of the surface (default: all) */
 } ig_monitor_config;
 
 /* ---- inputs (as the CAN layer delivers them) ---------------------------- */
@@ -374,6 +375,13 @@ typedef struct {
      * plus one last entry for a mass beyond the grid (0 m/s, stop) */
     float grid_v_min_m_s[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
     uint8_t grid_binding_contact[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
+    /* energy capacity of the heavier masses (docs/monitor.md, "What the arm
+     * can bring"): grid_e_suffix[r][i] = the least over the grid masses
+     * g_j, j >= i, of g_{j-1} v_min(g_j)^2 (the energy at which a mass just
+     * above g_{j-1} reaches g_j's allowed speed), and at
+     * IG_MONITOR_MASS_GRID the energy above the grid, m_max v_min(m_max)^2;
+     * paper-model part (the ISO formula needs none); huge without a map */
+    float grid_e_suffix[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
     bool initialised;
     ig_rbd_model_f model;
     ig_rbd_state_f rbd;

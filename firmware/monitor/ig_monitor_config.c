@@ -77,6 +77,7 @@ void ig_monitor_config_default(ig_monitor_config *cfg, const ig_robot_desc *robo
     /* the robot's shipped surface (models/rbd/robots/ig_surface_shipped.c);
      * NULL for other robots: the default along the skeleton */
     cfg->surface = ig_surface_find(robot);
+    cfg->capsule_mask = 0xFFFFu;
     cfg->zone_margin_m = 0.05f;
     cfg->pos_margin_rad = 0.02f;
     cfg->vel_margin_rel = 0.10f;

@@ -139,6 +139,30 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
         s->grid_v_min_m_s[r][IG_MONITOR_MASS_GRID] = 0.0f;
         s->grid_binding_contact[r][IG_MONITOR_MASS_GRID] = first_guarded;
     }
+    /* energy capacities, from the heaviest down: the speeds are the
+     * tables' own (already on the low side), the float product is shrunk
+     * by the one margin so its rounding never raises it */
+    const float shrink = 1.0f - (float)IG_RBD_REFLECT_MARGIN_REL;
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        float e_min = 3.0e38f;
+        if (cfg->map != NULL) {
+            const float vt = s->grid_v_min_m_s[r][IG_MONITOR_MASS_GRID - 1u];
+            e_min = (s->grid_mass_kg[IG_MONITOR_MASS_GRID - 1u] * (vt * vt)) * shrink;
+        }
+        s->grid_e_suffix[r][IG_MONITOR_MASS_GRID] = e_min;
+        for (uint32_t ii = IG_MONITOR_MASS_GRID; ii > 0u; ii--) {
+            const uint32_t i = ii - 1u;
+            if ((cfg->map != NULL) && (i > 0u)) {
+                const float v = s->grid_v_min_m_s[r][i];
+                e_min = ig_mon_min(e_min, (s->grid_mass_kg[i - 1u] * (v * v)) * shrink);
+            } else if (cfg->map != NULL) {
+                e_min = 0.0f; /* the lightest bucket reaches down to 0 kg */
+            } else {
+                /* no map: ISO only, no capacity needed */
+            }
+            s->grid_e_suffix[r][i] = e_min;
+        }
+    }
 }
 
 /* Steps of the bisection below: 2^7 = 128 >= IG_MONITOR_MASS_GRID + 1
@@ -403,6 +427,7 @@ static float energy_mass_at(float a, float sc, float sd, float vc, float allowan
 
 typedef struct {
     float v_allowed;
+    float e_heavier;  /* the least energy capacity of the heavier masses, active regions */
     int8_t lim_region;
     uint8_t active_mask;
     uint32_t idx;
@@ -426,6 +451,9 @@ static void limit_at_mass(const ig_monitor_state *s, const ig_monitor_cycle *cy,
     ml->idx = idx;
     const bool map_only = (cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL);
     const uint32_t row = ((m > 0.0f) && (idx < IG_MONITOR_MASS_GRID)) ? idx : IG_MONITOR_MASS_GRID;
+    /* the heavier masses: from the next grid mass on (beyond: the energy above the grid) */
+    const uint32_t next = (idx < IG_MONITOR_MASS_GRID) ? (idx + 1u) : IG_MONITOR_MASS_GRID;
+    float e_heavier = 3.0e38f;
     float v_allowed = IG_MONITOR_V_UNLIMITED_M_S;
     int8_t lim_region = -1;
     uint8_t active_mask = 0u;
@@ -450,22 +478,34 @@ static void limit_at_mass(const ig_monitor_state *s, const ig_monitor_cycle *cy,
         ml->bind[r] = bind;
         if (active) {
             active_mask = (uint8_t)(active_mask | (uint8_t)(1u << r));
+            /* the map part: the tables' capacities of the heavier grid
+             * masses; the ISO part: its formula is non-increasing in mass
+             * at a fixed energy (F^2 = k E m_H / (m + m_H)), so the corner's
+             * own capacity m vr^2 covers every heavier mass */
+            float cap = s->grid_e_suffix[r][next];
+            if (cfg->basis != IG_MONITOR_BASIS_MAP) {
+                cap = ig_mon_min(cap, (m * (vr * vr)) * (1.0f - (float)IG_RBD_REFLECT_MARGIN_REL));
+            }
+            e_heavier = ig_mon_min(e_heavier, cap);
             if (vr < v_allowed) {
                 v_allowed = vr;
                 lim_region = (int8_t)r;
             }
         }
     }
+    ml->e_heavier = e_heavier;
     ml->v_allowed = v_allowed;
     ml->lim_region = lim_region;
     ml->active_mask = active_mask;
 }
 
-/* The scale for a commanded speed vc: a vc (1 + margin) + allowance <= v_allowed;
- * beyond the mass range also the energy at m_max:
- * max(a sc, sm) + sd <= sqrt(m_max) v_allowed(m_max). */
-static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cmd_dir, float vc, float sc, float sm,
-                       float sd)
+/* The scale for a commanded speed vc at the corner mass of ml: the
+ * corner, a vc (1 + margin) + allowance <= v_allowed(m_c), covers every
+ * mass up to m_c; the heavier ones are covered by the energy,
+ * a sc + sd <= sqrt(e_heavier) (unless no heavier mass exists: the
+ * element's directional mass is at most m_c, no_heavier). */
+static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cmd_dir, bool no_heavier, float vc,
+                       float sc, float sd)
 {
     const float headroom = ml->v_allowed - cy->allowance_m_s;
     const float need = vc * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
@@ -477,11 +517,11 @@ static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cm
     } else {
         alpha = 1.0f;
     }
-    if (cmd_dir && ml->beyond && (ml->active_mask != 0u)) {
-        const float root_limit = ig_sqrt_f(cy->m_max_kg) * ml->v_allowed;
+    if (cmd_dir && (!no_heavier) && (ml->active_mask != 0u)) {
+        const float root_limit = ig_sqrt_f(ig_mon_max(ml->e_heavier, 0.0f));
         const float sc_m = sc * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
         float alpha_e = 1.0f;
-        if ((sm + sd) >= root_limit) {
+        if (sd >= root_limit) {
             alpha_e = 0.0f;
         } else if (sc_m > (root_limit - sd)) {
             alpha_e = (root_limit - sd) / sc_m;
@@ -493,14 +533,14 @@ static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cm
     return ig_mon_min(ig_mon_max(alpha, 0.0f), 1.0f);
 }
 
-/* The element's mass, allowed speed and alpha. m*(a) is linear-fractional
- * in a, so monotone, and its largest value over [a, 1] is max(m*(a),
- * m*(1)). Three candidates, each valid for the scale it gives: alpha1 from
- * m*(1) (valid when m*(alpha1) <= m*(1)); alpha0 from max(m*(0), m*(1))
- * (valid for every scale); alpha2 from max(m*(alpha0), m*(1)) (valid when
- * alpha2 >= alpha0). The largest valid one is taken; all three are
- * computed every cycle (fixed cost). m_dir: a directional bound on the
- * mass (named points), or a huge value (capsules). */
+/* The element's mass, allowed speed and alpha. For ANY corner mass m_c the
+ * scale from alpha_for is safe: masses up to m_c by the corner's speed,
+ * heavier ones by the energy (docs/monitor.md). Three corners are tried
+ * every cycle (fixed cost): m*(1), m*(0) and m*(alpha) of the better of
+ * the first two, m*(a) = E(a) / V(a)^2 (the corner where the energy
+ * hyperbola meets the speed bound); the largest scale is taken. m_dir: a
+ * directional bound on the mass (named points; a huge value for
+ * capsules): no corner above it is needed. */
 static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy, int32_t zone_p, float m_dir, float sc,
                           float sd, ig_monitor_point_eval *e)
 {
@@ -517,28 +557,26 @@ static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy,
                 ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + A) * cy->window_s);
     }
     const float m1 = ig_mon_min(m_dir, energy_mass_at(1.0f, sc, sd, vc, A));
-    const float m0 = ig_mon_max(ig_mon_min(m_dir, energy_mass_at(0.0f, sc, sd, vc, A)), m1);
+    const float m0 = ig_mon_min(m_dir, energy_mass_at(0.0f, sc, sd, vc, A));
     mass_limit l1;
     mass_limit l0;
     mass_limit l2;
     limit_at_mass(s, cy, zone_p, z, reach, m1, &l1);
     limit_at_mass(s, cy, zone_p, z, reach, m0, &l0);
-    const float a1 = alpha_for(cy, &l1, cmd_dir, vc, sc, 0.0f, sd);
-    const float a0 = alpha_for(cy, &l0, cmd_dir, vc, sc, 0.0f, sd);
-    const float m2 = ig_mon_max(ig_mon_min(m_dir, energy_mass_at(a0, sc, sd, vc, A)), m1);
+    const float a1 = alpha_for(cy, &l1, cmd_dir, (m1 >= m_dir) && !l1.beyond, vc, sc, sd);
+    const float a0 = alpha_for(cy, &l0, cmd_dir, (m0 >= m_dir) && !l0.beyond, vc, sc, sd);
+    const float m2 = ig_mon_min(m_dir, energy_mass_at(ig_mon_max(a0, a1), sc, sd, vc, A));
     limit_at_mass(s, cy, zone_p, z, reach, m2, &l2);
-    const float a2 = alpha_for(cy, &l2, cmd_dir, vc, sc, 0.0f, sd);
-    const bool v1 = ig_mon_min(m_dir, energy_mass_at(a1, sc, sd, vc, A)) <= m1;
-    const bool v2 = a2 >= a0;
+    const float a2 = alpha_for(cy, &l2, cmd_dir, (m2 >= m_dir) && !l2.beyond, vc, sc, sd);
     const mass_limit *ml = &l0;
     float alpha = a0;
-    if (v2 && (a2 > alpha)) {
-        ml = &l2;
-        alpha = a2;
-    }
-    if (v1 && (a1 > alpha)) {
+    if (a1 > alpha) {
         ml = &l1;
         alpha = a1;
+    }
+    if (a2 > alpha) {
+        ml = &l2;
+        alpha = a2;
     }
     e->mass_kg = ml->mass;
     e->mass_index = ml->idx;

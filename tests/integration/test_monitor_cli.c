@@ -55,7 +55,8 @@ static void test_json_has_every_decision(void)
     double v_allowed = json_num(g_buf, "limiting_element_v_allowed_m_s");
     double v_imp = json_num(g_buf, "limiting_element_impact_speed_m_s");
     IG_CHECK_LE(v_imp, v_allowed);
-    IG_CHECK_GE(v_imp, v_allowed * 0.995);
+    /* at it, unless the energy of the heavier masses binds first (docs/monitor.md) */
+    IG_CHECK_GE(v_imp, v_allowed * 0.9);
     /* dq_out = alpha * dq_cmd */
     const char *o = strstr(g_buf, "\"dq_out_rad_s\": [");
     IG_CHECK(o != NULL);

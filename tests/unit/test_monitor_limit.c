@@ -162,6 +162,7 @@ static void test_alpha_matches_the_iso_closed_form(void)
     g_cfg.region_guarded[IG_REGION_NASAL] = true; /* face: ISO gives the quasi-static limit for it */
     g_cfg.contact_guarded[IG_CONTACT_CLAMPED] = false;
     g_cfg.point_mask = 1u; /* the flange only */
+    g_cfg.capsule_mask = 0u; /* and none of the surface's capsules */
     ig_rbd_model_d md;
     ig_rbd_state_d sd;
     IG_CHECK_EQ_INT(ig_rbd_model_init_d(&md, d), IG_OK);
@@ -308,6 +309,7 @@ static void test_height_zones_at_their_boundary(void)
     g_cfg.basis = IG_MONITOR_BASIS_ISO;
     g_cfg.map = NULL;
     g_cfg.point_mask = 1u;
+    g_cfg.capsule_mask = 0u; /* zones are per named point; capsules have none */
     run_at(d, q);
     memcpy(g_in.dq_cmd_rad_s, cmd, sizeof cmd);
     ig_monitor_step(&g_s, &g_in, &g_out);
