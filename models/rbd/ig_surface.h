@@ -33,10 +33,11 @@
 #define IG_MAX_CAPSULES 12
 /* Defaults for a robot without a surface description (project choices,
  * see the header comment): radius of a slim cobot link, and an
- * acceleration above every limit published for the shipped arms (Panda:
- * at most 20 rad/s^2). */
+ * acceleration equal to the largest one published for a shipped arm
+ * (the Panda's 20 rad/s^2) [U], as the Cartesian allowance takes the
+ * Panda's 13 m/s^2 for every robot until measured. */
 #define IG_SURFACE_DEFAULT_RADIUS_M 0.06
-#define IG_SURFACE_DEFAULT_ACCEL_RAD_S2 40.0
+#define IG_SURFACE_DEFAULT_ACCEL_RAD_S2 20.0
 
 typedef struct {
     const char *name;   /* "link7a", "hand", ...: unique within a surface */

@@ -31,7 +31,7 @@
  *   from UR's outline (base and shoulder about 0.15 m across, tubes about
  *   0.09-0.12 m, wrists about 0.09 m), rounded up. Accelerations: none
  *   published for the joints (ur_description has no acceleration limits);
- *   40 rad/s^2 [U]. */
+ *   20 rad/s^2 [U], the Panda's largest (as for the iiwa). */
 #include "models/rbd/ig_surface.h"
 
 #include <stddef.h>
@@ -96,7 +96,7 @@ static const ig_surface_desc k_surface_iiwa14 = {
 
 static const ig_surface_desc k_surface_ur5e = {
     "ur5e",
-    "skeleton of UR's DH, radii estimated from UR's outline [U]; accelerations 40 rad/s^2 [U]",
+    "skeleton of UR's DH, radii estimated from UR's outline [U]; accelerations 20 rad/s^2 [U]",
     6u,
     {
         {"shoulder", 0u, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.1625}, 0.08},
@@ -106,7 +106,7 @@ static const ig_surface_desc k_surface_ur5e = {
         {"wrist2", 4u, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0997}, 0.05},
         {"wrist3", 5u, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0996}, 0.05},
     },
-    {40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 0.0},
+    {20.0, 20.0, 20.0, 20.0, 20.0, 20.0, 0.0},
 };
 
 static const ig_surface_desc *const k_surfaces[] = {&k_surface_panda, &k_surface_panda_hand, &k_surface_iiwa14,
