@@ -15,7 +15,12 @@ void ig_drive_sup_init(ig_drive_sup *sup, const ig_cia402_config *cfg, uint32_t 
     sup->hb_timeout_cycles = 0u;
     if ((cfg != NULL) && (cfg->heartbeat_consumer_ms != 0u) && (cycle_us != 0u)) {
         const uint32_t us = (uint32_t)cfg->heartbeat_consumer_ms * 1000u;
-        sup->hb_timeout_cycles = (us + cycle_us - 1u) / cycle_us;
+        /* rounded down: the loss is found in the first cycle more than the
+         * consumer time after the last heartbeat (never later) */
+        sup->hb_timeout_cycles = us / cycle_us;
+        if (sup->hb_timeout_cycles == 0u) {
+            sup->hb_timeout_cycles = 1u;
+        }
     }
     sup->sw_timeout_cycles = (status_stale_cycles == 0u) ? 1u : status_stale_cycles;
     for (uint32_t j = 0u; j < IG_CIA402_MAX_JOINTS; j++) {

@@ -18,8 +18,9 @@
  * no longer processes PDOs, or has faulted, cannot be trusted to follow
  * the controlled stop. It stays a fault until the drive is READY again
  * (and the monitor then still needs its reset).
- * Detection time: heartbeat loss within ceil(consumer_ms / cycle) + 1
- * cycles of the last heartbeat; an NMT change or the fault bit in the
+ * Detection time: heartbeat loss in the first cycle more than the consumer
+ * time after the cycle that received the last heartbeat (consumer time in
+ * whole cycles, rounded down, + 1); an NMT change or the fault bit in the
  * cycle its frame arrives; the stop output in the same cycle. */
 #ifndef IG_DRIVE_SUPERVISION_H
 #define IG_DRIVE_SUPERVISION_H
@@ -54,7 +55,7 @@ typedef struct {
 
 /* Needs cfg checked (ig_cia402_config_check) and outliving sup; cycle_us
  * > 0; status_stale_cycles >= 1. The heartbeat timeout in cycles is the
- * consumer time rounded up to whole cycles. */
+ * consumer time in whole cycles, rounded down (at least 1). */
 void ig_drive_sup_init(ig_drive_sup *sup, const ig_cia402_config *cfg, uint32_t cycle_us,
                        uint32_t status_stale_cycles);
 

@@ -73,6 +73,7 @@
 #include "host_sim/plant/ig_plant_contact.h"
 #include "host_sim/plant/ig_plant.h"
 #include "host_sim/plant/ig_plant_canio.h"
+#include "host_sim/plant/ig_plant_drives.h"
 #include "host_sim/plant/ig_plant_wire.h"
 #include "models/rbd/ig_robot.h"
 
@@ -92,6 +93,8 @@ static void print_usage(FILE *f)
                "                [--view] [--quiet] [--ext-window T,D] [--ext-replace-state] [--ext-signal FILE]\n"
                "                [--expect-stop-ms X]\n"
                "       ig-plant --forge spoof|crc|counter_jump --robot R --count N\n"
+               "       ig-plant --drives-only --can IFACE --robot R [--profile cia402] [--duration-s S]\n"
+               "                [--heartbeat-ms N] [--sync-period-ms N] [--drive-fault heartbeat|fault|preop:J@T]\n"
                "  --can IFACE              SocketCAN interface shared with impactguard\n"
                "  --robot R                shipped robot (or 'robot NAME' in the scenario)\n"
                "  --scenario FILE          the scenario (docs/simulator.md)\n"
@@ -113,6 +116,12 @@ static void print_usage(FILE *f)
                "  --expect-stop-ms X       expect the safe stop within X ms of the first fault, 1..60000\n"
                "  --forge KIND             print --count N frames for an injector (cansend syntax)\n"
                "  --count N                frames for --forge, 1..100000\n"
+               "  --drives-only            only the CiA 402 drives, on a gateway's drive segment\n"
+               "  --duration-s S           --drives-only: run S seconds, 1..3600 (default 60; SIGTERM ends it too)\n"
+               "  --heartbeat-ms N         --drives-only: producer heartbeat time, 0..10000 (default 10)\n"
+               "  --sync-period-ms N       --drives-only: integrate motion over this nominal SYNC period\n"
+               "  --drive-fault K:J@T      --drives-only: T s after the first SYNC joint J's heartbeat stops (heartbeat),\n"
+               "                           its statusword reports FAULT (fault), or it goes pre-operational (preop)\n"
                "  --help, -h               this text\n"
                "Numbers are decimal (the id hex); each option at most once.\n");
 }
@@ -255,6 +264,11 @@ int main(int argc, char **argv)
     if (!ig_args_check_repeats(argc, argv, 1, "ig-plant", NULL, arg_err, sizeof arg_err)) {
         fprintf(stderr, "%s\n", arg_err);
         return 2;
+    }
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--drives-only") == 0) {
+            return ig_plant_drives_main(argc, argv); /* CiA 402 drives of a gateway's drive segment */
+        }
     }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];

@@ -3,7 +3,7 @@
 # HIL suites (docs/simulator.md).
 PLANT_LIB_SRCS := $(addprefix host_sim/plant/,ig_plant_rng.c ig_plant_scenario.c ig_plant_drive.c \
                   ig_plant_human.c ig_plant_motion.c ig_plant_contact.c ig_plant.c ig_plant_wire.c ig_plant_canio.c \
-                  ig_plant_lockstep.c)
+                  ig_plant_lockstep.c ig_plant_drives.c)
 HOST_SRCS += $(PLANT_LIB_SRCS)
 FUZZ_TARGETS += scenario
 
@@ -21,6 +21,8 @@ DEMO_CMD := build/ig-demo
 # HIL over vcan (one with_vcan.sh run; user-mode Linux when the kernel has no
 # vcan, then bus-synchronous pacing: docs/simulator.md)
 TEST_SCRIPTS += tests/hil/hil_vcan.sh
+# the CiA 402 gateway on vcan0 + vcan1 with a python-can CANopen master
+TEST_SCRIPTS += tests/hil/test_cia402_gateway.sh
 .PHONY: hil
 hil: build/impactguard build/ig-plant build/hil/ig-hil-check
 	@tests/hil/hil_vcan.sh

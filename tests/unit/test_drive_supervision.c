@@ -71,6 +71,22 @@ static void test_heartbeat_loss_after_consumer_time(void)
     IG_CHECK_EQ_U(sup.fault_joint, 1u);
     /* 25 ms consumer time at 1 kHz: lost in the 26th cycle without one */
     IG_CHECK_EQ_U(cycles, 26u);
+    /* at 250 Hz (4 ms): 25 ms is 6 whole cycles; lost in the 7th (28 ms > 25) */
+    setup();
+    ig_drive_sup_init(&sup, &cfg, 4000u, 3u);
+    all_good_cycle();
+    cycles = 0;
+    while (ig_drive_sup_fault(&sup) == IG_MONITOR_FAULT_NONE && cycles < 100) {
+        for (uint8_t j = 0; j < 3; j++) {
+            ig_can_frame f;
+            IG_CHECK_EQ_INT(ig_cia402_encode_statusword(&cfg, j, 0x27, &f), IG_OK);
+            (void)ig_drive_sup_frame(&sup, &f);
+        }
+        ig_drive_sup_cycle(&sup);
+        cycles++;
+    }
+    IG_CHECK_EQ_U(cycles, 7u);
+    IG_CHECK_EQ_INT(ig_drive_sup_fault(&sup), IG_MONITOR_FAULT_DRIVE_HEARTBEAT);
     IG_CHECK(!ig_drive_sup_ready(&sup, 1));
     /* a single missed heartbeat of a 10 ms producer (a 20 ms gap) is not a loss */
     setup();

@@ -32,6 +32,7 @@
 #include "firmware/app/ig_app.h"
 #include "firmware/targets/linux/ig_canlog.h"
 #include "firmware/targets/linux/ig_config_file.h"
+#include "firmware/targets/linux/ig_gateway_linux.h"
 #include "firmware/targets/linux/ig_tick_sync.h"
 #include "hal/linux/ig_hal_linux.h"
 #include "host_sim/common/ig_cli_args.h"
@@ -49,6 +50,7 @@ static void usage(FILE *fp)
     fprintf(fp, "usage: impactguard --can IFACE --robot R [--rate HZ] [--profile native|cia402] [--config FILE]\n"
                 "                   [--log FILE] [--quiet] [--cycles N] [--tick timer|sync] [--tick-timeout-ms N]\n"
                 "                   [--sync-id HEX] [--run-marker FILE]\n"
+                "       impactguard --profile cia402 --can-controller IF1 --can-drives IF2 --robot R [...]\n"
                 "  --can IFACE           SocketCAN interface (can0, vcan0)\n"
                 "  --robot R             shipped robot description (panda, iiwa14, ur5e, ...)\n"
                 "  --rate HZ             cycle rate, 10..4000 Hz (default 1000)\n"
@@ -62,6 +64,9 @@ static void usage(FILE *fp)
                 "  --sync-id HEX         --tick sync: the cycle-start id, 0..7FF (default 080)\n"
                 "  --run-marker FILE     exists while running, removed after a clean stop; found at start:\n"
                 "                        FAULT (restart) until a reset at standstill\n"
+                "  --can-controller IF1  CiA 402 gateway: the motion controller's segment (its SYNC paces the\n"
+                "                        cycle; the stop output and --log are on this side)\n"
+                "  --can-drives IF2      CiA 402 gateway: the drives' segment (docs/protocol.md, gateway)\n"
                 "  --help, -h            this text\n"
                 "Numbers are decimal (the ids hex); each option at most once.\n");
 }
@@ -106,9 +111,11 @@ static ig_hal_linux g_lx;
 static ig_canlog g_log;
 static ig_tick_sync g_sync;
 static ig_tick_sync_socket g_sync_sk;
+static ig_gateway_linux g_gwl;
 
 int main(int argc, char **argv)
 {
+    const char *drives_iface = NULL;
     const char *iface = NULL, *robot_name = NULL, *config_path = NULL, *log_path = NULL, *profile_name = "native";
     const char *run_marker = NULL;
     uint32_t rate_hz = 1000u, max_cycles = 0u;
@@ -128,8 +135,13 @@ int main(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = true;
-        } else if ((strcmp(a, "--can") == 0) && has_val) {
+        } else if (((strcmp(a, "--can") == 0) || (strcmp(a, "--can-controller") == 0)) && has_val) {
+            if (iface != NULL) {
+                return fail2("--can and --can-controller name the same interface: give one of them");
+            }
             iface = argv[++i];
+        } else if ((strcmp(a, "--can-drives") == 0) && has_val) {
+            drives_iface = argv[++i];
         } else if ((strcmp(a, "--robot") == 0) && has_val) {
             robot_name = argv[++i];
         } else if ((strcmp(a, "--config") == 0) && has_val) {
@@ -173,7 +185,7 @@ int main(int argc, char **argv)
         }
     }
     if (iface == NULL) {
-        return fail2("--can IFACE is required (e.g. --can vcan0)");
+        return fail2("--can IFACE (or --can-controller IF1 with --can-drives IF2) is required (e.g. --can vcan0)");
     }
     if (robot_name == NULL) {
         return fail2("--robot R is required");
@@ -200,6 +212,18 @@ int main(int argc, char **argv)
     }
     if (ig_app_config_default(&g_settings.app, robot, profile, rate_hz) != IG_OK) {
         return fail2("internal: no default configuration for this robot and rate");
+    }
+    const bool gateway = drives_iface != NULL;
+    if (gateway) {
+        if (profile != IG_APP_PROFILE_CIA402) {
+            return fail2("--can-drives: the gateway needs --profile cia402");
+        }
+        if (strcmp(drives_iface, iface) == 0) {
+            return fail2("--can-drives: must be another interface than --can-controller");
+        }
+        /* the controller's RPDO is the command; drives supervised */
+        g_settings.app.cia402_gateway = true;
+        ig_cia402_config_supervise(&g_settings.app.cia402);
     }
     ig_target_settings_defaults(&g_settings);
     char err[512];
@@ -243,8 +267,21 @@ int main(int argc, char **argv)
     }
     ig_hal lx_hal = ig_hal_linux_hal(&g_lx);
     ig_hal hal = lx_hal;
+    if (gateway) {
+        /* frame timing follows the controller's SYNC */
+        tick_sync = true;
+        sync_id = g_settings.app.cia402.sync_id;
+        if (ig_gateway_linux_open(&g_gwl, drives_iface, g_settings.app.bus.fd, g_settings.rcvbuf_bytes, err,
+                                  sizeof err) != IG_OK) {
+            ig_hal_linux_close(&g_lx, true);
+            return fail2(err);
+        }
+    }
     if (tick_sync) {
-        const ig_tick_sync_io io = ig_tick_sync_socket_io(&g_sync_sk, g_lx.fd, ig_hal_linux_realtime_offset_us());
+        ig_tick_sync_io io = ig_tick_sync_socket_io(&g_sync_sk, g_lx.fd, ig_hal_linux_realtime_offset_us());
+        if (gateway) {
+            io = ig_gateway_linux_io(&g_gwl, g_lx.fd, &io);
+        }
         (void)ig_tick_sync_init(&g_sync, &lx_hal, &io, sync_id, tick_timeout_ms * 1000u);
         hal = ig_tick_sync_hal(&g_sync);
         /* the monitor sees the SYNC (and counts malformed ones); lateness
@@ -253,6 +290,10 @@ int main(int argc, char **argv)
         g_settings.app.sync_id = (uint16_t)sync_id;
         if (g_settings.app.cycle_late_max_us < IG_TICK_SYNC_LATE_MAX_US) {
             g_settings.app.cycle_late_max_us = IG_TICK_SYNC_LATE_MAX_US;
+        }
+        if (gateway) {
+            const ig_hal ts_hal = hal;
+            hal = ig_gateway_linux_bind(&g_gwl, &ts_hal, &lx_hal, &g_settings.app.cia402);
         }
     }
     const ig_hal base_hal = hal;
@@ -338,9 +379,10 @@ int main(int argc, char **argv)
     (void)sigaction(SIGTERM, &sa, NULL);
 
     if (!quiet) {
-        printf("impactguard: %s on %s, profile %s, %u Hz, %u joints%s%s%s\n", robot->name, iface, profile_name, rate_hz,
+        printf("impactguard: %s on %s%s%s, profile %s, %u Hz, %u joints%s%s%s\n", robot->name, iface,
+               gateway ? " (controller) / " : "", gateway ? drives_iface : "", profile_name, rate_hz,
                (unsigned)robot->n_joints, g_settings.app.bus.fd ? ", CAN FD" : "", log_path ? ", logging" : "",
-               tick_sync ? ", bus-synchronous tick" : "");
+               gateway ? ", CiA 402 gateway, one cycle per controller SYNC" : (tick_sync ? ", bus-synchronous tick" : ""));
         (void)fflush(stdout);
     }
     if (ig_hal_tick_start(&hal, g_settings.app.cycle_us) != IG_OK) {
@@ -373,6 +415,11 @@ int main(int argc, char **argv)
             }
         }
         ig_app_cycle(&g_app);
+        if (gateway) {
+            /* the cycle's controller SYNC (the app received it through the
+             * gateway) goes on to the drives after the clamped RPDOs */
+            ig_gateway_end_cycle(&g_gwl.gw);
+        }
         cycles++;
         if (!quiet && ((cycles % status_every) == 0u)) {
             print_status(&g_app, (double)cycles / (double)rate_hz, overruns);
@@ -397,8 +444,20 @@ int main(int argc, char **argv)
                    g_sync.tx_lost);
         }
     }
+    if (gateway && !quiet) {
+        const ig_gateway_counters *gc = &g_gwl.gw.counters;
+        const ig_drive_sup *ds = &g_app.drive_sup;
+        printf("impactguard: gateway: %u SYNC forwarded, %u frames up, %u down, %u controller frames dropped, "
+               "%u foreign on the drive segment, %u forwards refused, %u not queued for the app; drives: %u heartbeats, %u statuswords, "
+               "fault %s (joint %u)\n",
+               gc->syncs, gc->up_forwarded, gc->down_forwarded, gc->ctl_dropped, gc->drive_foreign, gc->forward_failed,
+               gc->queue_full, ds->heartbeats, ds->statuswords, ig_monitor_fault_name(ig_drive_sup_fault(ds)), (unsigned)ds->fault_joint);
+    }
     if (log_fp != NULL) {
         (void)fclose(log_fp);
+    }
+    if (gateway) {
+        ig_gateway_linux_close(&g_gwl);
     }
     ig_hal_linux_close(&g_lx, true);
     if ((run_marker != NULL) && (exit_code == 0)) {

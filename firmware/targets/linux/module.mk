@@ -9,6 +9,8 @@ IG_FW_LINUX_MK := 1
 HOST_SRCS  += firmware/targets/linux/ig_config_file.c firmware/targets/linux/ig_config_checks.c firmware/targets/linux/ig_canlog.c
 # the bus-synchronous cycle source (impactguard --tick sync, docs/simulator.md)
 HOST_SRCS  += firmware/targets/linux/ig_tick_sync.c
+# the CiA 402 gateway on two interfaces (--can-controller / --can-drives)
+HOST_SRCS  += firmware/targets/linux/ig_gateway_linux.c
 HOST_PROGS += build/impactguard
 build/impactguard: build/host/obj/firmware/targets/linux/main_linux.o build/host/lib/libig_tables.a build/host/lib/libig.a
 	@mkdir -p $(@D)
