@@ -39,7 +39,7 @@ void ig_drive_sup_init(ig_drive_sup *sup, const ig_cia402_config *cfg, uint32_t 
     sup->statuswords = 0u;
 }
 
-static uint32_t n_joints(const ig_drive_sup *sup)
+static uint32_t sup_joint_count(const ig_drive_sup *sup)
 {
     if ((sup == NULL) || (sup->cfg == NULL)) {
         return 0u;
@@ -49,7 +49,7 @@ static uint32_t n_joints(const ig_drive_sup *sup)
 
 bool ig_drive_sup_frame(ig_drive_sup *sup, const ig_can_frame *f)
 {
-    const uint32_t n = n_joints(sup);
+    const uint32_t n = sup_joint_count(sup);
     if ((n == 0u) || (f == NULL)) {
         return false;
     }
@@ -109,7 +109,7 @@ static ig_monitor_fault joint_condition(const ig_drive_sup *sup, uint32_t j)
 
 void ig_drive_sup_cycle(ig_drive_sup *sup)
 {
-    const uint32_t n = n_joints(sup);
+    const uint32_t n = sup_joint_count(sup);
     if (n == 0u) {
         return;
     }
@@ -137,7 +137,7 @@ void ig_drive_sup_cycle(ig_drive_sup *sup)
 
 bool ig_drive_sup_ready(const ig_drive_sup *sup, uint8_t j)
 {
-    if ((uint32_t)j >= n_joints(sup)) {
+    if ((uint32_t)j >= sup_joint_count(sup)) {
         return true;
     }
     return joint_condition(sup, j) == IG_MONITOR_FAULT_NONE;

@@ -8,14 +8,14 @@ static bool plain(const ig_can_frame *f)
     return (f->flags & (uint8_t)(IG_CAN_FLAG_EFF | IG_CAN_FLAG_RTR | IG_CAN_FLAG_ERR)) == 0u;
 }
 
-static uint32_t n_joints(const ig_gateway *gw)
+static uint32_t gw_joint_count(const ig_gateway *gw)
 {
     return (gw->cia->n_joints > IG_CIA402_MAX_JOINTS) ? IG_CIA402_MAX_JOINTS : (uint32_t)gw->cia->n_joints;
 }
 
 static bool is_rpdo2(const ig_gateway *gw, uint32_t id)
 {
-    for (uint32_t j = 0u; j < n_joints(gw); j++) {
+    for (uint32_t j = 0u; j < gw_joint_count(gw); j++) {
         if (id == (uint32_t)gw->cia->joint[j].rpdo_id) {
             return true;
         }
@@ -25,7 +25,7 @@ static bool is_rpdo2(const ig_gateway *gw, uint32_t id)
 
 static bool is_control(const ig_gateway *gw, uint32_t id)
 {
-    for (uint32_t j = 0u; j < n_joints(gw); j++) {
+    for (uint32_t j = 0u; j < gw_joint_count(gw); j++) {
         if ((gw->cia->joint[j].control_rpdo_id != 0u) && (id == (uint32_t)gw->cia->joint[j].control_rpdo_id)) {
             return true;
         }
@@ -39,7 +39,7 @@ static bool for_app_from_drives(const ig_gateway *gw, uint32_t id)
     if ((id > IG_CIA402_HEARTBEAT_BASE) && (id <= (IG_CIA402_HEARTBEAT_BASE + 127u))) {
         return true;
     }
-    for (uint32_t j = 0u; j < n_joints(gw); j++) {
+    for (uint32_t j = 0u; j < gw_joint_count(gw); j++) {
         const ig_cia402_joint_config *jc = &gw->cia->joint[j];
         if ((id == (uint32_t)jc->tpdo_id) || ((jc->status_tpdo_id != 0u) && (id == (uint32_t)jc->status_tpdo_id))) {
             return true;
@@ -122,9 +122,15 @@ void ig_gateway_end_cycle(ig_gateway *gw)
 
 /* ---- the HAL the app sees ------------------------------------------------ */
 
+/* The HAL hands each backend its own context as void * (hal/ig_hal.h). */
+static ig_gateway *gw_of(void *ctx)
+{
+    return (ig_gateway *)ctx; // cppcheck-suppress misra-c2012-11.5 ; the HAL's context pointer (hal/ig_hal.h) is this gateway, set by ig_gateway_hal
+}
+
 static ig_status gw_can_send(void *ctx, const ig_can_frame *f)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     if (f == NULL) {
         return IG_E_ARG;
     }
@@ -136,7 +142,7 @@ static ig_status gw_can_send(void *ctx, const ig_can_frame *f)
 
 static ig_status gw_can_receive(void *ctx, ig_can_frame *f)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     if (f == NULL) {
         return IG_E_ARG;
     }
@@ -186,7 +192,7 @@ static ig_status gw_can_set_filters(void *ctx, const ig_hal_can_filter *filters,
 
 static ig_status gw_can_get_status(void *ctx, ig_hal_can_status *st)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     if (st == NULL) {
         return IG_E_ARG;
     }
@@ -211,43 +217,43 @@ static ig_status gw_can_get_status(void *ctx, ig_hal_can_status *st)
 
 static uint64_t gw_now_us(void *ctx)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_now_us(&gw->ctl);
 }
 
 static ig_status gw_tick_start(void *ctx, uint32_t period_us)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_tick_start(&gw->ctl, period_us);
 }
 
 static ig_status gw_tick_wait(void *ctx, ig_hal_tick *tick)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_tick_wait(&gw->ctl, tick);
 }
 
 static ig_status gw_watchdog_start(void *ctx, uint32_t timeout_ms)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_watchdog_start(&gw->ctl, timeout_ms);
 }
 
 static ig_status gw_watchdog_kick(void *ctx)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_watchdog_kick(&gw->ctl);
 }
 
 static ig_status gw_stop_output_set(void *ctx, bool asserted)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_stop_output_set(&gw->ctl, asserted);
 }
 
 static ig_status gw_stop_output_read(void *ctx, bool *asserted)
 {
-    ig_gateway *gw = ctx;
+    ig_gateway *gw = gw_of(ctx);
     return ig_hal_stop_output_read(&gw->ctl, asserted);
 }
 
