@@ -97,8 +97,10 @@ if [ ! -s "$T/res.json" ]; then cat "$T/master.err" "$T/mon.out" "$T/plant.out";
 check "the master's SYNC, NMT and controlwords bring the monitor to RUN" $? "$(cat "$T/mon.out" "$T/plant.out" | tail -4)"
 [ "$(j 'r["rpdo2_seen"] > 50 and r["max_ratio"] <= 1.0 + 1e-4')" = True ]
 check "the drives' targets never exceed the master's request" $? "$(j 'r["rpdo2_seen"], r["max_ratio"]')"
-[ "$(j 'r["min_ratio_fast"] is not None and 0.0 < r["min_ratio_fast"] < 0.99')" = True ]
-check "a 0.4 rad/s request is limited by the monitor (and the arm still moves)" $? "$(j 'r["min_ratio_fast"]')"
+# at 10 Hz the latency allowance of one 100 ms cycle may leave no speed at
+# all (ratio 0); that the limited arm still moves is test_gateway_sim's (250 Hz)
+[ "$(j 'r["min_ratio_fast"] is not None and r["min_ratio_fast"] < 0.99')" = True ]
+check "a 0.4 rad/s request is limited by the monitor" $? "$(j 'r["min_ratio_fast"]')"
 echo "measure: gateway clamp: drive target / request at 0.4 rad/s (median, steady): $(j 'round(r["min_ratio_fast"], 3) if r["min_ratio_fast"] is not None else None'), mean SYNC period $(j 'r["period_ms_mean"]') ms"
 [ "$(j 'r["tpdo2_seen"] > 50 and r["fwd_vel_match"] == r["fwd_vel_checked"] and r["tpdo1_seen"] > 50')" = True ]
 check "TPDO2/TPDO1 forwarded to the master, velocities never above the request" $? "$(j 'r["tpdo2_seen"], r["fwd_vel_match"], r["fwd_vel_checked"]')"
