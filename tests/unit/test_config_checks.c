@@ -66,6 +66,14 @@ static void test_can_ids_unique_across_profiles_and_directions(void)
     fresh(IG_APP_PROFILE_NATIVE);
     IG_CHECK(parse("cia402.sync_id = 0x100\n") == IG_E_CONFIG);
     IG_CHECK(strstr(err, "cell.conf:1: cia402.sync_id") != NULL);
+    /* a clash with another joint's default id: the line that made it */
+    refused("latency_s = 0.01\n\ncia402.joint1.tpdo_id = 0x281\n", "cell.conf:3: cia402.joint1.tpdo_id:",
+            "joint 0's CiA 402 TPDO");
+    /* an index alias (joint00, zone.00) is not a second name for a key: it
+     * would let one setting be given twice */
+    refused("cia402.joint0.tpdo_id = 0x1A1\ncia402.joint00.tpdo_id = 0x1A2\n", "cell.conf:2: cia402.joint00.tpdo_id:",
+            "unknown key");
+    refused("zone.00.nasal = 1 2\n", "cell.conf:1: zone.00.nasal:", "unknown key");
     /* free ids are fine */
     accepted("cia402.sync_id = 0x081\ncia402.joint0.tpdo_id = 0x1A1\nstop_output = can:0x7F0\n");
 }

@@ -202,6 +202,8 @@ static void where(const ig_target_settings *s, const id_use *x, char *out, size_
         (void)snprintf(out, len, "%s:%u: %s", s->file_name, line, x->key);
     } else if (strncmp(x->key, "--", 2) == 0) {
         (void)snprintf(out, len, "%s", x->key);
+    } else if (s->file_name[0] != '\0') {
+        (void)snprintf(out, len, "%s: %s (default)", s->file_name, x->key);
     } else {
         (void)snprintf(out, len, "%s (default)", x->key);
     }

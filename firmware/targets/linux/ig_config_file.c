@@ -197,14 +197,19 @@ static bool lookup(ig_target_settings *s, const char *key, key_desc *d)
         return true;
     }
     unsigned p = 0;
+    char canon[64];
+    /* indices as written by the docs only ("zone.0", not "zone.00"): an
+     * alias would let one setting be given twice */
     if ((sscanf(key, "zone.%u.%47[a-z]%n", &p, word, &n) == 2) && (key[n] == '\0') && (p < IG_MAX_POINTS) &&
+        (snprintf(canon, sizeof canon, "zone.%u.%s", p, word) > 0) && (strcmp(canon, key) == 0) &&
         ((idx = region_index(word)) >= 0)) {
         *d = kd(T_ZONE, &m->zone[p][idx], 0, 0);
         return true;
     }
     unsigned j = 0;
     if ((sscanf(key, "cia402.joint%u.%47[a-z_]%n", &j, word, &n) == 2) && (key[n] == '\0') &&
-        (j < IG_CIA402_MAX_JOINTS)) {
+        (j < IG_CIA402_MAX_JOINTS) && (snprintf(canon, sizeof canon, "cia402.joint%u.%s", j, word) > 0) &&
+        (strcmp(canon, key) == 0)) {
         ig_cia402_joint_config *jc = &a->cia402.joint[j];
         if (strcmp(word, "node_id") == 0) {
             *d = kd(T_U8, &jc->node_id, 1, 127);
