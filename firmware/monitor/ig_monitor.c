@@ -409,11 +409,14 @@ static bool within_envelope(const ig_monitor_state *s, const float dq[IG_MAX_JOI
 {
     const ig_monitor_config *cfg = &s->cfg;
     /* lag: the command's transport and the drive's reaction, rounded up */
-    float lag = 1.0f;
-    const float lat_cycles = cfg->latency_s / cfg->cycle_s;
-    for (uint32_t k = 0u; (k < 1000u) && ((float)k < lat_cycles); k++) {
-        lag = (float)k + 2.0f;
+    /* lag = ceil(latency in cycles) + 1, the latency capped at 1000 cycles
+     * (MISRA 14.1: computed, not counted by a loop with a float bound) */
+    const float lat_cycles = ig_mon_min(ig_mon_max(cfg->latency_s / cfg->cycle_s, 0.0f), 1000.0f);
+    uint32_t lat_whole = (uint32_t)lat_cycles;
+    if ((float)lat_whole < lat_cycles) {
+        lat_whole++;
     }
+    const float lag = (float)lat_whole + 1.0f;
     const float k_rel = ((float)s->stop_cycles - lag) / (float)cfg->stop_ramp_cycles;
     const float frac = ig_mon_min(ig_mon_max(1.0f - k_rel, 0.0f), 1.0f) * (1.0f + IG_MONITOR_STOP_ENVELOPE_TOL_REL);
     bool ok = true;
