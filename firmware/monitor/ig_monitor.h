@@ -382,6 +382,13 @@ typedef struct {
      * IG_MONITOR_MASS_GRID the energy above the grid, m_max v_min(m_max)^2;
      * paper-model part (the ISO formula needs none); huge without a map */
     float grid_e_suffix[IG_REGION_COUNT][IG_MONITOR_MASS_GRID + 1u];
+    /* the same reduced over every guarded region, for the capsules (no
+     * zones), MAP basis: per lookup index i, the lowest allowed speed, its
+     * region, and the square root of the least capacity above i */
+    float grid_cap_v_m_s[IG_MONITOR_MASS_GRID + 1u];
+    int8_t grid_cap_region[IG_MONITOR_MASS_GRID + 1u];
+    float grid_cap_eroot[IG_MONITOR_MASS_GRID + 1u];
+    uint8_t guarded_mask;      /* bit r: region r guarded */
     bool initialised;
     ig_rbd_model_f model;
     ig_rbd_state_f rbd;

@@ -81,6 +81,8 @@ typedef struct {
     float window_s;
     float allowance_m_s;
     float m_max_kg;
+    float w_norm_meas[IG_MAX_JOINTS]; /* |w| of each link's twist */
+    float w_norm_cmd[IG_MAX_JOINTS];
 } ig_monitor_cycle;
 
 /* Fills cy for the current rbd state (s->rbd valid). */

@@ -163,6 +163,31 @@ void ig_monitor_precompute_grid(ig_monitor_state *s)
             s->grid_e_suffix[r][i] = e_min;
         }
     }
+    /* the capsules' reduction over the guarded regions (every one applies) */
+    s->guarded_mask = 0u;
+    for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+        if (cfg->region_guarded[r]) {
+            s->guarded_mask = (uint8_t)(s->guarded_mask | (uint8_t)(1u << r));
+        }
+    }
+    for (uint32_t i = 0u; i <= IG_MONITOR_MASS_GRID; i++) {
+        const uint32_t next = (i < IG_MONITOR_MASS_GRID) ? (i + 1u) : IG_MONITOR_MASS_GRID;
+        float v = IG_MONITOR_V_UNLIMITED_M_S;
+        float e = 3.0e38f;
+        int8_t lim = -1;
+        for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
+            if (cfg->region_guarded[r]) {
+                e = ig_mon_min(e, s->grid_e_suffix[r][next]);
+                if (s->grid_v_min_m_s[r][i] < v) {
+                    v = s->grid_v_min_m_s[r][i];
+                    lim = (int8_t)r;
+                }
+            }
+        }
+        s->grid_cap_v_m_s[i] = v;
+        s->grid_cap_region[i] = lim;
+        s->grid_cap_eroot[i] = ig_sqrt_f(ig_mon_max(e, 0.0f)) * (1.0f - (float)IG_RBD_REFLECT_MARGIN_REL);
+    }
 }
 
 /* Steps of the bisection below: 2^7 = 128 >= IG_MONITOR_MASS_GRID + 1
@@ -398,6 +423,8 @@ void ig_monitor_prepare_cycle(const ig_monitor_state *s, const float dq_meas[IG_
     cy->allowance_m_s = cfg->cart_accel_max_m_s2 * cy->window_s;
     ig_rbd_link_twists_f(&s->model, &s->rbd, dq_meas, &cy->t_meas);
     ig_rbd_link_twists_f(&s->model, &s->rbd, dq_cmd, &cy->t_cmd);
+    ig_rbd_twist_norms_f(&cy->t_meas, cy->w_norm_meas);
+    ig_rbd_twist_norms_f(&cy->t_cmd, cy->w_norm_cmd);
     ig_rbd_link_energy_roots_f(&s->rbd, dq_meas, cy->root_meas);
     ig_rbd_link_energy_roots_f(&s->rbd, dq_cmd, cy->root_cmd);
     ig_rbd_accel_energy_roots_f(&s->surface, &s->rbd, cy->window_s, cy->root_acc);
@@ -427,7 +454,7 @@ static float energy_mass_at(float a, float sc, float sd, float vc, float allowan
 
 typedef struct {
     float v_allowed;
-    float e_heavier;  /* the least energy capacity of the heavier masses, active regions */
+    float e_root;     /* sqrt of the least energy capacity of the heavier masses, active regions */
     int8_t lim_region;
     uint8_t active_mask;
     uint32_t idx;
@@ -493,10 +520,27 @@ static void limit_at_mass(const ig_monitor_state *s, const ig_monitor_cycle *cy,
             }
         }
     }
-    ml->e_heavier = e_heavier;
+    ml->e_root = ig_sqrt_f(ig_mon_max(e_heavier, 0.0f)) * (1.0f - (float)IG_RBD_REFLECT_MARGIN_REL);
     ml->v_allowed = v_allowed;
     ml->lim_region = lim_region;
     ml->active_mask = active_mask;
+}
+
+/* limit_at_mass for a capsule with the MAP basis: every guarded region
+ * applies (no zones), so the reduction over the regions was done at init;
+ * the per-region fields are not needed for a capsule's outputs. */
+static void limit_at_mass_capsule(const ig_monitor_state *s, const ig_monitor_cycle *cy, float m_in, mass_limit *ml)
+{
+    ml->beyond = !(m_in <= cy->m_max_kg); /* true for NaN */
+    const float m = ml->beyond ? cy->m_max_kg : ig_mon_max(m_in, 1.0e-3f);
+    ml->mass = m;
+    const uint32_t idx = mass_index(s, m);
+    ml->idx = idx;
+    const uint32_t row = ((m > 0.0f) && (idx < IG_MONITOR_MASS_GRID)) ? idx : IG_MONITOR_MASS_GRID;
+    ml->v_allowed = s->grid_cap_v_m_s[row];
+    ml->lim_region = s->grid_cap_region[row];
+    ml->e_root = s->grid_cap_eroot[row];
+    ml->active_mask = s->guarded_mask; /* v_region, bind: not used for a capsule */
 }
 
 /* The scale for a commanded speed vc at the corner mass of ml: the
@@ -518,7 +562,7 @@ static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cm
         alpha = 1.0f;
     }
     if (cmd_dir && (!no_heavier) && (ml->active_mask != 0u)) {
-        const float root_limit = ig_sqrt_f(ig_mon_max(ml->e_heavier, 0.0f));
+        const float root_limit = ml->e_root;
         const float sc_m = sc * (1.0f + IG_MONITOR_SPEED_MARGIN_REL);
         float alpha_e = 1.0f;
         if (sd >= root_limit) {
@@ -535,12 +579,13 @@ static float alpha_for(const ig_monitor_cycle *cy, const mass_limit *ml, bool cm
 
 /* The element's mass, allowed speed and alpha. For ANY corner mass m_c the
  * scale from alpha_for is safe: masses up to m_c by the corner's speed,
- * heavier ones by the energy (docs/monitor.md). Three corners are tried
- * every cycle (fixed cost): m*(1), m*(0) and m*(alpha) of the better of
- * the first two, m*(a) = E(a) / V(a)^2 (the corner where the energy
- * hyperbola meets the speed bound); the largest scale is taken. m_dir: a
- * directional bound on the mass (named points; a huge value for
- * capsules): no corner above it is needed. */
+ * heavier ones by the energy (docs/monitor.md). Two corners are tried
+ * every cycle for a capsule (fixed cost; one for a named point): m*(1) and
+ * m*(alpha1) of the scale alpha1 the first gives, m*(a) = E(a) / V(a)^2 (the corner where the energy
+ * hyperbola meets the speed bound at that scale); the larger scale is
+ * taken. m_dir: a directional bound on the mass (named points; a huge
+ * value for capsules): no corner above it is needed. zone_p: the named
+ * point (zones), or -1 for a capsule. */
 static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy, int32_t zone_p, float m_dir, float sc,
                           float sd, ig_monitor_point_eval *e)
 {
@@ -548,6 +593,7 @@ static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy,
     const bool cmd_dir = e->speed_cmd_m_s > cfg->direction_eps_m_s;
     const float vc = e->speed_cmd_m_s;
     const float A = cy->allowance_m_s;
+    const bool fast = (zone_p < 0) && (cfg->basis == IG_MONITOR_BASIS_MAP) && (cfg->map != NULL);
     float z = 0.0f;
     float reach = 0.0f;
     if (zone_p >= 0) {
@@ -556,38 +602,42 @@ static void limit_element(const ig_monitor_state *s, const ig_monitor_cycle *cy,
         reach = s->point_radius_m[zone_p] + cfg->zone_margin_m +
                 ((ig_mon_max(e->speed_meas_m_s, e->speed_cmd_m_s) + A) * cy->window_s);
     }
-    const float m1 = ig_mon_min(m_dir, energy_mass_at(1.0f, sc, sd, vc, A));
-    const float m0 = ig_mon_min(m_dir, energy_mass_at(0.0f, sc, sd, vc, A));
     mass_limit l1;
-    mass_limit l0;
     mass_limit l2;
-    limit_at_mass(s, cy, zone_p, z, reach, m1, &l1);
-    limit_at_mass(s, cy, zone_p, z, reach, m0, &l0);
+    const float m1 = ig_mon_min(m_dir, energy_mass_at(1.0f, sc, sd, vc, A));
+    if (fast) {
+        limit_at_mass_capsule(s, cy, m1, &l1);
+    } else {
+        limit_at_mass(s, cy, zone_p, z, reach, m1, &l1);
+    }
     const float a1 = alpha_for(cy, &l1, cmd_dir, (m1 >= m_dir) && !l1.beyond, vc, sc, sd);
-    const float a0 = alpha_for(cy, &l0, cmd_dir, (m0 >= m_dir) && !l0.beyond, vc, sc, sd);
-    const float m2 = ig_mon_min(m_dir, energy_mass_at(ig_mon_max(a0, a1), sc, sd, vc, A));
-    limit_at_mass(s, cy, zone_p, z, reach, m2, &l2);
-    const float a2 = alpha_for(cy, &l2, cmd_dir, (m2 >= m_dir) && !l2.beyond, vc, sc, sd);
-    const mass_limit *ml = &l0;
-    float alpha = a0;
-    if (a1 > alpha) {
-        ml = &l1;
-        alpha = a1;
+    /* the second corner for the capsules only: a named point's mass is
+     * mostly its directional one (m_dir <= m*(1)), and the point lies on a
+     * capsule that bounds it anyway */
+    const float m2 = ig_mon_min(m_dir, energy_mass_at(a1, sc, sd, vc, A));
+    float a2 = 0.0f;
+    if (fast) {
+        limit_at_mass_capsule(s, cy, m2, &l2);
+        a2 = alpha_for(cy, &l2, cmd_dir, (m2 >= m_dir) && !l2.beyond, vc, sc, sd);
+    } else if (zone_p < 0) {
+        limit_at_mass(s, cy, zone_p, z, reach, m2, &l2);
+        a2 = alpha_for(cy, &l2, cmd_dir, (m2 >= m_dir) && !l2.beyond, vc, sc, sd);
+    } else {
+        l2 = l1;
     }
-    if (a2 > alpha) {
-        ml = &l2;
-        alpha = a2;
-    }
+    const bool second = a2 > a1;
+    const mass_limit *ml = second ? &l2 : &l1;
     e->mass_kg = ml->mass;
     e->mass_index = ml->idx;
     for (uint32_t r = 0u; r < (uint32_t)IG_REGION_COUNT; r++) {
-        e->v_region_m_s[r] = ml->v_region[r];
-        e->binding_contact[r] = ml->bind[r];
+        /* per region: the named points' outputs (a capsule reports its minimum only) */
+        e->v_region_m_s[r] = fast ? ml->v_allowed : ml->v_region[r];
+        e->binding_contact[r] = fast ? 0u : ml->bind[r];
     }
     e->v_allowed_m_s = ml->v_allowed;
     e->limiting_region = ml->lim_region;
     e->region_active_mask = ml->active_mask;
-    e->alpha = alpha;
+    e->alpha = second ? a2 : a1;
 }
 
 void ig_monitor_eval_point(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t p,
@@ -603,8 +653,10 @@ void ig_monitor_eval_point(const ig_monitor_state *s, const ig_monitor_cycle *cy
 
     bool cmd_dir = e->speed_cmd_m_s > cfg->direction_eps_m_s;
     bool meas_dir = e->speed_meas_m_s > cfg->direction_eps_m_s;
-    /* all candidates every cycle (fixed cost); the selection follows */
-    float m_worst = ig_rbd_worst_reflected_mass_f(&s->rbd, p);
+    /* no direction known: any direction, the heaviest (the cap); the
+     * energy bound below then gives what the arm can bring (the
+     * worst-direction eigenvalue is not needed: 1,170 instructions) */
+    const float m_worst = (float)IG_RBD_MASS_CAP_KG;
     float u1[3] = {1.0f, 0.0f, 0.0f};
     float u2[3] = {1.0f, 0.0f, 0.0f};
     float ic = cmd_dir ? (1.0f / e->speed_cmd_m_s) : 0.0f;
@@ -640,12 +692,9 @@ void ig_monitor_eval_point(const ig_monitor_state *s, const ig_monitor_cycle *cy
 void ig_monitor_eval_capsule(const ig_monitor_state *s, const ig_monitor_cycle *cy, uint8_t c,
                              ig_monitor_point_eval *e)
 {
-    float a[3];
-    float b[3];
     uint8_t fast_cmd = 0u;
-    ig_rbd_capsule_ends_f(&s->surface, &s->rbd, c, a, b);
-    e->speed_meas_m_s = ig_rbd_capsule_speed_bound_f(&s->surface, c, a, b, &cy->t_meas, NULL);
-    e->speed_cmd_m_s = ig_rbd_capsule_speed_bound_f(&s->surface, c, a, b, &cy->t_cmd, &fast_cmd);
+    ig_rbd_capsule_speed_bounds_f(&s->surface, &s->rbd, c, &cy->t_meas, cy->w_norm_meas, &cy->t_cmd, cy->w_norm_cmd,
+                                  &e->speed_meas_m_s, &e->speed_cmd_m_s, &fast_cmd);
     e->fast_end = fast_cmd;
     e->allowance_m_s = cy->allowance_m_s;
     for (uint32_t i = 0u; i < 3u; i++) {

@@ -188,6 +188,26 @@ static double ymap(double v, double lo, double hi, double y0, double h)
     return y0 + h - (v - lo) / (hi - lo) * h;
 }
 
+/* the element (named point or capsule of the surface) that limited at the
+ * smallest alpha of the in-process run, for the plot ("" if not known: the
+ * bus transport's STATUS frames carry the named point only) */
+static char g_lim_at_min[48];
+
+/* "link7a s=0", "flange" or "-": the limiting element of one step */
+static const char *limiting_text(const ig_monitor_state *st, const ig_robot_desc *d, const ig_monitor_outputs *o,
+                                 char *buf, size_t cap)
+{
+    if ((o->limiting_point >= 0) && (o->limiting_point < (int)d->n_points)) {
+        (void)snprintf(buf, cap, "%s", d->points[o->limiting_point].name);
+    } else if (o->limiting_capsule >= 0) {
+        (void)snprintf(buf, cap, "%s s=%.0f", ig_monitor_capsule_name(st, (uint8_t)o->limiting_capsule),
+                       (double)o->limiting_capsule_s);
+    } else {
+        (void)snprintf(buf, cap, "-");
+    }
+    return buf;
+}
+
 static int write_svg(const char *path, double tol_nasal, double t_contact_free, double t_contact_mon)
 {
     FILE *f = fopen(path, "w");
@@ -270,6 +290,11 @@ static int write_svg(const char *path, double tol_nasal, double t_contact_free, 
                 py[0], py[1] + ph);
         fprintf(f, "<text x='%.1f' y='%.0f' font-size='10' fill='#444'>%s</text>\n", x + 3, py[0] + ph - 6 - 12 * k,
                 mlab[k]);
+    }
+    if (g_lim_at_min[0] != '\0') {
+        fprintf(f, "<text x='%.0f' y='%.0f' font-size='11' fill='#444'>limiting at the smallest alpha: %s "
+                   "(named point or capsule of the surface, s = position along it)</text>\n",
+                x0, py[1] + ph + 34, g_lim_at_min);
     }
     fprintf(f, "</svg>\n");
     fclose(f);
@@ -432,7 +457,8 @@ int main(int argc, char **argv)
     double pace = fast ? 0.0 : 4.0; /* 4x slower than real time: readable, well within a minute */
     uint64_t k = 0;
     printf("    t    progress  v_req  v_allow  v_act  m_refl   F_nasal/340  F_larynx/337  F_chest/1150  alpha  "
-           "state\n");
+           "state  limiting\n");
+    double lim_alpha = 2.0;
     while (ig_plant_lockstep_cycle(&g_mon)) {
         const ig_plant *p = &g_mon.plant;
         const ig_monitor_outputs *o = ig_plant_lockstep_outputs(&g_mon);
@@ -452,6 +478,10 @@ int main(int argc, char **argv)
         s.f_chest = s.f_chest < 99999.0 ? s.f_chest : 99999.0;
         s.alpha = (double)o->alpha;
         s.state = (int)o->state;
+        if ((o->state == IG_MONITOR_RUN) && (s.alpha < lim_alpha)) {
+            lim_alpha = s.alpha;
+            (void)limiting_text(&g_mon.app.monitor, robot, o, g_lim_at_min, sizeof g_lim_at_min);
+        }
         if (g_n < MAX_SAMPLES) {
             g_s[g_n++] = s;
         }
@@ -461,10 +491,12 @@ int main(int argc, char **argv)
             }
             int pct = (int)(100.0 * s.t / g_scn.duration_s);
             char sn[16], sl[16], sc[16];
-            printf("%s%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %8s     %8s      %8s    %5.3f  %s%s",
+            char el[48];
+            printf("%s%5.2f s  %3d%%  %5.2f  %7.3f  %5.3f  %5.2f kg  %8s     %8s      %8s    %5.3f  %s  %s%s",
                    tty ? "\r" : "", s.t, pct, s.v_req, s.v_allowed, s.v_meas, s.mass,
                    ig_plant_force_text(sn, sizeof sn, s.f_nasal), ig_plant_force_text(sl, sizeof sl, s.f_larynx),
                    ig_plant_force_text(sc, sizeof sc, s.f_chest), s.alpha, ig_monitor_state_name(o->state),
+                   limiting_text(&g_mon.app.monitor, robot, o, el, sizeof el),
                    tty ? "   " : "\n");
             if (tty && k % 500u == 1u) {
                 printf("\n");

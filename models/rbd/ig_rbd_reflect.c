@@ -327,6 +327,54 @@ ig_real IG_SFX(ig_rbd_capsule_speed_bound)(const rbd_surface *sf, uint8_t c, con
     return INFLATE((b_faster ? sb : sa) + (wn * r));
 }
 
+static inline ig_real point_speed2(const ig_real w[3], const ig_real n[3], const ig_real p[3])
+{
+    const ig_real v0 = ((w[1] * p[2]) - (w[2] * p[1])) + n[0];
+    const ig_real v1 = ((w[2] * p[0]) - (w[0] * p[2])) + n[1];
+    const ig_real v2 = ((w[0] * p[1]) - (w[1] * p[0])) + n[2];
+    return (v0 * v0) + (v1 * v1) + (v2 * v2);
+}
+
+void IG_SFX(ig_rbd_twist_norms)(const rbd_twists *t, ig_real wn[IG_MAX_JOINTS])
+{
+    for (uint32_t k = 0u; k < (uint32_t)IG_MAX_JOINTS; k++) {
+        const ig_real *w = t->w[k];
+        wn[k] = IG_SFX(ig_sqrt)((w[0] * w[0]) + (w[1] * w[1]) + (w[2] * w[2]));
+    }
+}
+
+void IG_SFX(ig_rbd_capsule_speed_bounds)(const rbd_surface *sf, const rbd_state *s, uint8_t c, const rbd_twists *ta,
+                                         const ig_real wn_a[], const rbd_twists *tb, const ig_real wn_b[],
+                                         ig_real *speed_a, ig_real *speed_b, uint8_t *fast_end_b)
+{
+    const bool ok = (c < sf->n_capsules) && ((uint32_t)c < (uint32_t)IG_MAX_CAPSULES) && (sf->link[c] < s->n_joints);
+    IG_ASSERT(ok);
+    const uint32_t cc = ok ? (uint32_t)c : 0u;
+    const uint32_t k = ok ? (uint32_t)sf->link[cc] : 0u;
+    const ig_real r = ok ? sf->radius_m[cc] : ZERO;
+    /* the ends in the base frame (as ig_rbd_capsule_ends) */
+    ig_real a[3];
+    ig_real b[3];
+    const ig_real *rot = s->link_rot[k];
+    const ig_real *o = s->link_pos_m[k];
+    const ig_real *pa = sf->a_m[cc];
+    const ig_real *pb = sf->b_m[cc];
+    for (uint32_t i = 0u; i < 3u; i++) {
+        const ig_real *ri = &rot[i * 3u];
+        a[i] = o[i] + ((ri[0] * pa[0]) + (ri[1] * pa[1]) + (ri[2] * pa[2]));
+        b[i] = o[i] + ((ri[0] * pb[0]) + (ri[1] * pb[1]) + (ri[2] * pb[2]));
+    }
+    /* the norm is largest at an end: compare squares, one root */
+    const ig_real aa = point_speed2(ta->w[k], ta->n[k], a);
+    const ig_real ab = point_speed2(ta->w[k], ta->n[k], b);
+    const ig_real ba = point_speed2(tb->w[k], tb->n[k], a);
+    const ig_real bb = point_speed2(tb->w[k], tb->n[k], b);
+    const bool b_faster = bb > ba;
+    *fast_end_b = b_faster ? 1u : 0u;
+    *speed_a = INFLATE(IG_SFX(ig_sqrt)((ab > aa) ? ab : aa) + (wn_a[k] * r));
+    *speed_b = INFLATE(IG_SFX(ig_sqrt)(b_faster ? bb : ba) + (wn_b[k] * r));
+}
+
 void IG_SFX(ig_rbd_link_energy_roots)(const rbd_state *s, const ig_real dq[], ig_real root_e[IG_MAX_JOINTS])
 {
     const bool ok = (s != NULL) && s->valid;

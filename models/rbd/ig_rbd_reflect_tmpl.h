@@ -75,6 +75,19 @@ IG_TMPL_REAL IG_TMPL_SFX(ig_rbd_capsule_speed_bound)(const IG_TMPL_SFX(ig_rbd_su
                                                      const IG_TMPL_REAL a[3], const IG_TMPL_REAL b[3],
                                                      const IG_TMPL_SFX(ig_rbd_twists) *t, uint8_t *fast_end);
 
+/* The speed bounds of capsule c for two twists at once (the measured and
+ * the commanded motion), with the same bound as ig_rbd_capsule_speed_bound
+ * (the ends computed once; one square root per twist; |w| of each link
+ * given: ig_rbd_twist_norms). *fast_end_b: the faster end for twists b. */
+void IG_TMPL_SFX(ig_rbd_capsule_speed_bounds)(const IG_TMPL_SFX(ig_rbd_surface) *sf,
+                                              const IG_TMPL_SFX(ig_rbd_state) *s, uint8_t c,
+                                              const IG_TMPL_SFX(ig_rbd_twists) *ta, const IG_TMPL_REAL wn_a[],
+                                              const IG_TMPL_SFX(ig_rbd_twists) *tb, const IG_TMPL_REAL wn_b[],
+                                              IG_TMPL_REAL *speed_a, IG_TMPL_REAL *speed_b, uint8_t *fast_end_b);
+
+/* |w| of every link's twist (zeros beyond n_joints). */
+void IG_TMPL_SFX(ig_rbd_twist_norms)(const IG_TMPL_SFX(ig_rbd_twists) *t, IG_TMPL_REAL wn[IG_MAX_JOINTS]);
+
 /* root_e[k] >= sqrt(E_k(dq)) for every link k < n_joints: E_k = the least
  * dq'^T M dq' over joint velocities dq' equal to dq on joints 0..k, which
  * bounds m_u |v|^2 for every point of link k (Cauchy-Schwarz, see above).

@@ -103,9 +103,88 @@ static void test_regression_panda_link7_housing_is_clamped(void)
     }
 }
 
+/* Issue 16's freeze: joint 1 alone at 0.3 rad/s with |q2| <= 0.2 froze
+ * 48 of 60 iiwa14 poses (alpha 0): the elbow's mass along its tiny motion
+ * (8,868 kg) against the fixed latency allowance. The arm brings almost
+ * no energy in that direction: no pose may freeze. */
+static void freeze_sweep(const char *name, uint64_t seed)
+{
+    const ig_robot_desc *d = ig_robot_find(name);
+    if (!IG_CHECK(d != NULL)) {
+        return;
+    }
+    ig_test_rng rng;
+    ig_test_rng_seed(&rng, seed);
+    int frozen = 0;
+    double alpha_min = 1.0;
+    for (int k = 0; k < 60; k++) {
+        double q[IG_MAX_JOINTS] = {0};
+        double cmd[IG_MAX_JOINTS] = {0};
+        for (int j = 0; j < (int)d->n_joints; j++) {
+            double lo = d->joints[j].pos_min;
+            double hi = d->joints[j].pos_max;
+            if (j == 1) {
+                lo = fmax(lo, -0.2);
+                hi = fmin(hi, 0.2);
+            }
+            q[j] = ig_test_rng_uniform(&rng, lo, hi);
+        }
+        cmd[0] = 0.3;
+        if (!IG_CHECK(step_at(d, q, cmd))) {
+            return;
+        }
+        alpha_min = fmin(alpha_min, (double)g_out.alpha);
+        if (g_out.alpha <= 0.0f) {
+            frozen++;
+        }
+    }
+    printf("  %s: joint 1 alone at 0.3 rad/s, |q2| <= 0.2, 60 poses: %d frozen, smallest alpha %.4f\n", name, frozen,
+           alpha_min);
+    IG_CHECK_EQ_INT(frozen, 0);
+}
+
+static void test_freeze_sweep_iiwa14(void)
+{
+    freeze_sweep("iiwa14", 0x16F0u);
+    /* the issue's own pose */
+    const double q[7] = {0.0, 0.05, 0.0, -1.0, 0.0, 1.0, 0.0};
+    const double cmd[7] = {0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (IG_CHECK(step_at(ig_robot_find("iiwa14"), q, cmd))) {
+        printf("  iiwa14 at the issue's pose: alpha %.4f\n", (double)g_out.alpha);
+        IG_CHECK_GT(g_out.alpha, 0.0f);
+    }
+}
+
+static void test_freeze_sweep_panda(void)
+{
+    freeze_sweep("panda", 0x16F1u);
+}
+
+/* A direction the arm cannot move in carries no impact: at standstill the
+ * elbow's worst-direction mass hits the 1e4 kg cap, and the predicted force
+ * used to be FLT_MAX; with the energy bound the step reports a finite
+ * force for every point and region. */
+static void test_standstill_forces_are_finite(void)
+{
+    const double q[7] = {0.0, 0.05, 0.0, -1.0, 0.0, 1.0, 0.0};
+    const double zero[7] = {0};
+    if (!IG_CHECK(step_at(ig_robot_find("iiwa14"), q, zero))) {
+        return;
+    }
+    for (int p = 0; p < 3; p++) {
+        for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+            IG_CHECK(isfinite(g_out.point[p].predicted_force_N[r]));
+            IG_CHECK_LT(g_out.point[p].predicted_force_N[r], 1.0e4f);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
     IG_RUN(test_regression_panda_link7_housing_is_clamped);
+    IG_RUN(test_freeze_sweep_iiwa14);
+    IG_RUN(test_freeze_sweep_panda);
+    IG_RUN(test_standstill_forces_are_finite);
     return ig_test_finish();
 }
