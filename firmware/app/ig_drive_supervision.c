@@ -15,7 +15,12 @@ void ig_drive_sup_init(ig_drive_sup *sup, const ig_cia402_config *cfg, uint32_t 
     sup->hb_timeout_cycles = 0u;
     if ((cfg != NULL) && (cfg->heartbeat_consumer_ms != 0u) && (cycle_us != 0u)) {
         const uint32_t us = (uint32_t)cfg->heartbeat_consumer_ms * 1000u;
-        sup->hb_timeout_cycles = (us + cycle_us - 1u) / cycle_us;
+        /* rounded down: the loss is found in the first cycle more than the
+         * consumer time after the last heartbeat (never later) */
+        sup->hb_timeout_cycles = us / cycle_us;
+        if (sup->hb_timeout_cycles == 0u) {
+            sup->hb_timeout_cycles = 1u;
+        }
     }
     sup->sw_timeout_cycles = (status_stale_cycles == 0u) ? 1u : status_stale_cycles;
     for (uint32_t j = 0u; j < IG_CIA402_MAX_JOINTS; j++) {
@@ -34,7 +39,7 @@ void ig_drive_sup_init(ig_drive_sup *sup, const ig_cia402_config *cfg, uint32_t 
     sup->statuswords = 0u;
 }
 
-static uint32_t n_joints(const ig_drive_sup *sup)
+static uint32_t sup_joint_count(const ig_drive_sup *sup)
 {
     if ((sup == NULL) || (sup->cfg == NULL)) {
         return 0u;
@@ -44,7 +49,7 @@ static uint32_t n_joints(const ig_drive_sup *sup)
 
 bool ig_drive_sup_frame(ig_drive_sup *sup, const ig_can_frame *f)
 {
-    const uint32_t n = n_joints(sup);
+    const uint32_t n = sup_joint_count(sup);
     if ((n == 0u) || (f == NULL)) {
         return false;
     }
@@ -104,7 +109,7 @@ static ig_monitor_fault joint_condition(const ig_drive_sup *sup, uint32_t j)
 
 void ig_drive_sup_cycle(ig_drive_sup *sup)
 {
-    const uint32_t n = n_joints(sup);
+    const uint32_t n = sup_joint_count(sup);
     if (n == 0u) {
         return;
     }
@@ -132,7 +137,7 @@ void ig_drive_sup_cycle(ig_drive_sup *sup)
 
 bool ig_drive_sup_ready(const ig_drive_sup *sup, uint8_t j)
 {
-    if ((uint32_t)j >= n_joints(sup)) {
+    if ((uint32_t)j >= sup_joint_count(sup)) {
         return true;
     }
     return joint_condition(sup, j) == IG_MONITOR_FAULT_NONE;
