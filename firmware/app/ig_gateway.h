@@ -49,7 +49,7 @@
 #include "firmware/protocol/ig_cia402.h"
 #include "hal/ig_hal.h"
 
-#define IG_GATEWAY_QUEUE 64u      /* drive-side frames waiting for the app */
+#define IG_GATEWAY_QUEUE 24u      /* drive-side frames waiting for the app (2 per drive per cycle + heartbeats) */
 #define IG_GATEWAY_PUMP_MAX 128u  /* frames taken from a segment per call */
 
 typedef struct {

@@ -84,6 +84,11 @@ typedef struct {
 
 #define IG_FDCAN1_REGS_ADDR 0x40006400u
 #define IG_FDCAN1_MSGRAM_ADDR 0x4000A400u
+/* FDCAN2 (the CiA 402 gateway's drive segment): the next register block and
+ * the next 0x350-byte message RAM (RM0440 memory map: FDCAN1/2/3 registers
+ * at 0x4000 6400/6800/6C00, message RAM 0x4000 A400/A750/AAA0) */
+#define IG_FDCAN2_REGS_ADDR 0x40006800u
+#define IG_FDCAN2_MSGRAM_ADDR 0x4000A750u
 #define IG_FDCAN_MSGRAM_BYTES 0x350u
 
 /* CCCR */

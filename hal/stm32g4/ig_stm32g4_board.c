@@ -58,6 +58,8 @@
 #define IWDG_KEY_REFRESH 0xAAAAu
 /* NVIC set-enable (ARMv7-M ARM B3.4); FDCAN1_IT0 is IRQ 21 on the G4 */
 #define NVIC_ISER0 REG(0xE000E100u)
+#define NVIC_ISER2 REG(0xE000E108u) /* IRQs 64..95 */
+#define FDCAN2_IT0_IRQN 86u         /* RM0440 vector table: FDCAN2 interrupt 0 */
 #define FDCAN1_IT0_IRQN 21u
 
 #define READY_POLLS 1000000u
@@ -191,6 +193,14 @@ void ig_stm32g4_fdcan1_it0_handler(void)
     }
 }
 
+void ig_stm32g4_fdcan2_it0_handler(void);
+void ig_stm32g4_fdcan2_it0_handler(void)
+{
+    if ((isr_board != NULL) && (isr_board->can2 != NULL)) {
+        ig_fdcan_service(isr_board->can2);
+    }
+}
+
 ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_cfg, ig_hal *hal)
 {
     if ((b == NULL) || (can_cfg == NULL) || (hal == NULL)) {
@@ -222,6 +232,7 @@ ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_
     b->last_cnt = TIM2_CNT;
     b->high_us = 0u;
     b->watchdog_started = false;
+    b->can2 = NULL;
     isr_board = b;
     NVIC_ISER0 = (uint32_t)1u << FDCAN1_IT0_IRQN;
     hal->ops = &ig_stm32g4_hal_ops;
@@ -278,6 +289,34 @@ static ig_status op_can_receive(void *ctx, ig_can_frame *f)
         f->rx_time_us = (now > age) ? (now - age) : 0u;
     }
     return st;
+}
+
+/* FDCAN2: the same operations on the second instance */
+static ig_status op2_can_send(void *ctx, const ig_can_frame *f)
+{
+    return ig_fdcan_send(board_of(ctx)->can2, f);
+}
+
+static ig_status op2_can_receive(void *ctx, ig_can_frame *f)
+{
+    ig_stm32g4_board *b = board_of(ctx);
+    ig_status st = ig_fdcan_receive(b->can2, f);
+    if (st == IG_OK) {
+        uint64_t now = op_now_us(ctx);
+        uint32_t age = b->last_cnt - (uint32_t)f->rx_time_us;
+        f->rx_time_us = (now > age) ? (now - age) : 0u;
+    }
+    return st;
+}
+
+static ig_status op2_can_set_filters(void *ctx, const ig_hal_can_filter *filters, uint8_t n)
+{
+    return ig_fdcan_set_filters(board_of(ctx)->can2, filters, n);
+}
+
+static ig_status op2_can_get_status(void *ctx, ig_hal_can_status *s)
+{
+    return ig_fdcan_get_status(board_of(ctx)->can2, s);
 }
 
 static ig_status op_can_set_filters(void *ctx, const ig_hal_can_filter *filters, uint8_t n)
@@ -386,3 +425,50 @@ const ig_hal_ops ig_stm32g4_hal_ops = {
     op_tick_start,    op_tick_wait,   op_watchdog_start,  op_watchdog_kick,   op_stop_output_set,
     op_stop_output_read,
 };
+
+const ig_hal_ops ig_stm32g4_can2_hal_ops = {
+    op2_can_send,     op2_can_receive, op2_can_set_filters, op2_can_get_status, op_now_us,
+    op_tick_start,    op_tick_wait,    op_watchdog_start,   op_watchdog_kick,   op_stop_output_set,
+    op_stop_output_read,
+};
+
+static void can2_pins_init(void)
+{
+    /* PB12 = FDCAN2_RX, PB13 = FDCAN2_TX, AF9; MODER 10 = alternate (the stop
+     * output PB0 keeps its mode: only bits 24..27 change) */
+    uint32_t m = GPIO_MODER(GPIOB_BASE);
+    m &= ~(((uint32_t)3u << 24) | ((uint32_t)3u << 26));
+    m |= ((uint32_t)2u << 24) | ((uint32_t)2u << 26);
+    uint32_t af = GPIO_AFRH(GPIOB_BASE);
+    af &= ~(((uint32_t)0xFu << 16) | ((uint32_t)0xFu << 20));
+    af |= ((uint32_t)9u << 16) | ((uint32_t)9u << 20);
+    GPIO_AFRH(GPIOB_BASE) = af;
+    GPIO_OSPEEDR(GPIOB_BASE) |= ((uint32_t)2u << 26);
+    GPIO_PUPDR(GPIOB_BASE) = (GPIO_PUPDR(GPIOB_BASE) & ~((uint32_t)3u << 24)) | ((uint32_t)1u << 24); /* RX pull-up */
+    GPIO_MODER(GPIOB_BASE) = m;
+}
+
+ig_status ig_stm32g4_board_init_can2(ig_stm32g4_board *b, ig_fdcan *can2, const ig_fdcan_config *can_cfg,
+                                     ig_hal *hal_drv)
+{
+    if ((b == NULL) || (can2 == NULL) || (can_cfg == NULL) || (hal_drv == NULL)) {
+        return IG_E_ARG;
+    }
+    can2_pins_init(); /* the FDCAN kernel clock and bus clock (FDCANEN) serve every instance */
+    can2->lock = irq_lock;
+    can2->unlock = irq_unlock;
+    can2->poll_hook = NULL;
+    can2->hook_ctx = b;
+    can2->stamp_us = tim2_stamp;
+    can2->stamp_ctx = b;
+    const ig_status st = ig_fdcan_init(can2, (ig_fdcan_regs *)IG_FDCAN2_REGS_ADDR, (ig_fdcan_msgram *)IG_FDCAN2_MSGRAM_ADDR, // cppcheck-suppress misra-c2012-11.4 ; the FDCAN2 register block and message RAM at their fixed addresses (RM0440 memory map)
+                                       can_cfg);
+    if (st != IG_OK) {
+        return st;
+    }
+    b->can2 = can2;
+    NVIC_ISER2 = (uint32_t)1u << (FDCAN2_IT0_IRQN - 64u);
+    hal_drv->ops = &ig_stm32g4_can2_hal_ops;
+    hal_drv->ctx = b;
+    return IG_OK;
+}

@@ -9,7 +9,7 @@
  *   "Embedded flash memory", table of wait states vs HCLK);
  *   FDCAN kernel clock = PCLK1 (RCC_CCIPR.FDCANSEL = 10);
  *   FDCAN1 RX = PA11, TX = PA12 (alternate function 9, STM32G474 datasheet
- *   alternate-function table);
+ *   alternate-function table); FDCAN2 (gateway only) RX = PB12, TX = PB13;
  *   stop output = PB0, push-pull; HIGH = run, LOW = stop (asserted). At
  *   reset and while the firmware does not drive it the pin is an input, so
  *   the external pull-down (docs/flashing.md) holds the relay/STO input
@@ -41,6 +41,7 @@ typedef struct {
     uint32_t last_cnt;   /* now_us: last TIM2 count and the carried high part */
     uint64_t high_us;
     bool watchdog_started;
+    ig_fdcan *can2;      /* FDCAN2, the gateway's drive segment (ig_stm32g4_board_init_can2), else NULL */
 } ig_stm32g4_board;
 
 /* Clocks, pins (stop output driven to "stop" first), TIM2, FDCAN1 with cfg,
@@ -50,6 +51,17 @@ ig_status ig_stm32g4_board_init(ig_stm32g4_board *b, const ig_fdcan_config *can_
 
 /* The HAL operations of this backend (ctx = the board). */
 extern const ig_hal_ops ig_stm32g4_hal_ops;
+
+/* CiA 402 gateway: FDCAN2 on PB12 (RX) / PB13 (TX), alternate function 9
+ * (STM32G474 datasheet alternate-function table), as a second HAL whose CAN
+ * operations are FDCAN2's (time, tick, watchdog and stop output are the
+ * board's, as on hal); can2 is the driver state (the caller's storage, so
+ * the one-bus image pays no RAM for it). After ig_stm32g4_board_init. Its interrupt is
+ * FDCAN2_IT0 (IRQ 86, RM0440 vector table). IG_E_TIMEOUT if FDCAN2 does not
+ * come up. */
+ig_status ig_stm32g4_board_init_can2(ig_stm32g4_board *b, ig_fdcan *can2, const ig_fdcan_config *can_cfg,
+                                     ig_hal *hal_drv);
+extern const ig_hal_ops ig_stm32g4_can2_hal_ops;
 
 /* IWDG prescaler and reload for a timeout: the smallest prescaler divider
  * (4 * 2^pr, pr 0..6) whose reload (12 bits) covers timeout_ms even with the

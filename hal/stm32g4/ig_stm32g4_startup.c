@@ -2,13 +2,15 @@
  * firmware. The table (ARMv7-M ARM B1.5.3; STM32G474 has 102 interrupt
  * lines, RM0440 "NVIC", vector table) points every exception and interrupt
  * at one handler that asserts the stop output and waits for the watchdog,
- * except FDCAN1_IT0 (IRQ 21). MCU only. */
+ * except FDCAN1_IT0 (IRQ 21) and FDCAN2_IT0 (IRQ 86, used by the CiA 402
+ * gateway image; enabled only there). MCU only. */
 #include "hal/stm32g4/ig_crt0.h"
 
 #include <stdint.h>
 
 void ig_stm32g4_reset_handler(void);
 void ig_stm32g4_fdcan1_it0_handler(void);
+void ig_stm32g4_fdcan2_it0_handler(void);
 void ig_firmware_main(void); /* firmware/targets/stm32g4/main.c; never returns */
 
 #define IG_STM32G4_IRQS 102u
@@ -49,9 +51,12 @@ __attribute__((section(".vectors"), used)) static const ig_vector vectors[16u + 
     F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
     /* IRQ 21: FDCAN1 interrupt 0 */
     ig_stm32g4_fdcan1_it0_handler,
-    /* IRQ 22..101 */
-    F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
-    F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
-    F, F, F, F,
+    /* IRQ 22..85 */
+    F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
+    F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
+    /* IRQ 86: FDCAN2 interrupt 0 */
+    ig_stm32g4_fdcan2_it0_handler,
+    /* IRQ 87..101 */
+    F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
 };
 #undef F

@@ -271,6 +271,14 @@ ig_status ig_config_check_ids(const ig_target_settings *s, int32_t extra_id, con
         add_id(&l, c->joint[j].rpdo_id, key, "joint %u's CiA 402 RPDO", j);
         (void)snprintf(key, sizeof key, "cia402.joint%u.node_id", j);
         add_id(&l, 0x700u + c->joint[j].node_id, key, "joint %u's drive heartbeat (0x700 + node id, CiA 301)", j);
+        if (c->joint[j].status_tpdo_id != 0u) {
+            (void)snprintf(key, sizeof key, "cia402.joint%u.status_tpdo_id", j);
+            add_id(&l, c->joint[j].status_tpdo_id, key, "joint %u's CiA 402 statusword TPDO", j);
+        }
+        if (c->joint[j].control_rpdo_id != 0u) {
+            (void)snprintf(key, sizeof key, "cia402.joint%u.control_rpdo_id", j);
+            add_id(&l, c->joint[j].control_rpdo_id, key, "joint %u's CiA 402 controlword RPDO", j);
+        }
     }
     if (s->stop_kind == IG_LINUX_STOP_CAN) {
         add_id(&l, s->stop_can_id, "stop_output", "the CAN stop output%.0u", 0u);

@@ -2,10 +2,18 @@
  * firmware/app around the monitor. Build-time choices (make firmware
  * FW_ROBOT=... FW_RATE_HZ=..., see firmware/targets/stm32g4/module.mk and
  * docs/flashing.md): the robot description and the cycle rate; the bus is the
- * app's default (1 Mbit/s classic CAN, native profile).
+ * app's default (1 Mbit/s classic CAN, native profile). With
+ * -DIG_FW_GATEWAY (build/stm32g4/impactguard_gateway.elf) the CiA 402 gateway
+ * (firmware/app/ig_gateway.h): FDCAN1 is the motion controller's segment
+ * (stop output, native frames), FDCAN2 the drives'; drive supervision on.
+ * The MCU cycles on its own timer at the configured rate, which must be the
+ * controller's SYNC rate: each SYNC goes to the drives at the end of the
+ * cycle that received it, after that cycle's clamped RPDOs (a delay of at
+ * most one cycle; the Linux target cycles on the SYNC itself).
  * Any failure at start-up returns to the reset handler, which asserts the
  * stop output and waits: the robot stays stopped, visibly. MCU only. */
 #include "firmware/app/ig_app.h"
+#include "firmware/app/ig_gateway.h"
 #include "hal/stm32g4/ig_stm32g4_board.h"
 #include "models/rbd/ig_robot.h"
 
@@ -31,10 +39,23 @@ void ig_firmware_main(void)
     static ig_hal hal;
     static ig_app_config app_cfg;
     static ig_app app;
+#ifdef IG_FW_GATEWAY
+    static ig_gateway gw;
+    static ig_fdcan can2;
+    static ig_hal hal_drv;
+    static ig_hal hal_app;
+    if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_CIA402, IG_FW_RATE_HZ) !=
+        IG_OK) {
+        return;
+    }
+    app_cfg.cia402_gateway = true;
+    ig_cia402_config_supervise(&app_cfg.cia402);
+#else
     if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_NATIVE, IG_FW_RATE_HZ) !=
         IG_OK) {
         return;
     }
+#endif
     ig_fdcan_config can = {IG_BOARD_SYSCLK_HZ,
                            app_cfg.bus.nominal_bps,
                            IG_FW_NOMINAL_SAMPLE_PERMILLE,
@@ -45,9 +66,20 @@ void ig_firmware_main(void)
     if (ig_stm32g4_board_init(&board, &can, &hal) != IG_OK) {
         return;
     }
+#ifdef IG_FW_GATEWAY
+    if ((ig_stm32g4_board_init_can2(&board, &can2, &can, &hal_drv) != IG_OK) ||
+        (ig_gateway_init(&gw, &hal, &hal, &hal_drv, &app_cfg.cia402) != IG_OK)) {
+        return;
+    }
+    hal_app = ig_gateway_hal(&gw);
+    if (ig_app_init(&app, &app_cfg, &hal_app) != IG_OK) {
+        return;
+    }
+#else
     if (ig_app_init(&app, &app_cfg, &hal) != IG_OK) {
         return;
     }
+#endif
     if (ig_hal_tick_start(&hal, app_cfg.cycle_us) != IG_OK) {
         return;
     }
@@ -57,5 +89,8 @@ void ig_firmware_main(void)
             ig_app_note_tick(&app, &tick);
         }
         ig_app_cycle(&app);
+#ifdef IG_FW_GATEWAY
+        ig_gateway_end_cycle(&gw); /* the cycle's SYNC, after its clamped RPDOs */
+#endif
     }
 }

@@ -32,6 +32,22 @@ build/stm32g4/impactguard.bin: build/stm32g4/impactguard.elf
 build/stm32g4/impactguard.hex: build/stm32g4/impactguard.elf
 	arm-none-eabi-objcopy -O ihex $< $@
 
-FIRMWARE_TARGETS += build/stm32g4/impactguard.elf build/stm32g4/impactguard.bin build/stm32g4/impactguard.hex
+# the CiA 402 gateway image (FDCAN1 controller segment, FDCAN2 drive segment):
+# the same sources, main.c with -DIG_FW_GATEWAY (built by make firmware,
+# checked like the default image by check_firmware.sh --image)
+FW_GW_RATE_HZ ?= 250
+FW_GW_OBJS := $(filter-out build/arm/obj/firmware/targets/stm32g4/main.o,$(FW_MCU_OBJS)) \
+              build/arm/obj/firmware/targets/stm32g4/main_gateway.o
+build/arm/obj/firmware/targets/stm32g4/main_gateway.o: firmware/targets/stm32g4/main.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_FLAGS) -DIG_FW_GATEWAY=1 -DIG_FW_ROBOT='"$(FW_ROBOT)"' -DIG_FW_RATE_HZ=$(FW_GW_RATE_HZ)u -MMD -MP -c $< -o $@
+build/stm32g4/impactguard_gateway.elf: $(FW_GW_OBJS) build/arm/lib/libig_fs.a hal/stm32g4/stm32g474re_gateway.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -nostdlib -Wl,--gc-sections \
+	    -Wl,--fatal-warnings -T hal/stm32g4/stm32g474re_gateway.ld -Wl,-Map,build/stm32g4/impactguard_gateway.map -o $@ \
+	    $(FW_GW_OBJS) build/arm/lib/libig_fs.a -lgcc
+
+FIRMWARE_TARGETS += build/stm32g4/impactguard.elf build/stm32g4/impactguard.bin build/stm32g4/impactguard.hex \
+                    build/stm32g4/impactguard_gateway.elf
 TEST_SCRIPTS += hal/stm32g4/check_firmware.sh
 BENCH_CMDS += hal/stm32g4/check_firmware.sh --bench
