@@ -121,6 +121,9 @@ def main():
         with open(path, encoding="utf-8") as f:
             orig = f.read()
         n = orig.count(m["from"])
+        nth = int(m.get("occurrence", "0"))
+        if nth > 0 and n >= nth:
+            n = 1  # the Nth of several, by position
         if n != 1:
             results.append((m, "stale", "'from' found %d times" % n))
             print("mutation: %-26s %-40s stale ('from' found %d times)" % (m["id"], m["file"], n), flush=True)
@@ -128,7 +131,10 @@ def main():
         logp = os.path.join(OUT, m["id"] + ".log")
         with open(logp, "w") as log:
             with open(path, "w", encoding="utf-8") as f:
-                f.write(orig.replace(m["from"], m["to"]))
+                at = -1
+                for _ in range(max(nth, 1)):
+                    at = orig.index(m["from"], at + 1)
+                f.write(orig[:at] + m["to"] + orig[at + len(m["from"]):])
             try:
                 if not make(["build/host/tests/" + t for t in m["tests"]], log):
                     # a compiler error: not a valid mutant; any other build

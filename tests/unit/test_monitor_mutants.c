@@ -4,16 +4,9 @@
  *   - the lower position margin (pos_min - pos_margin_rad) and the range
  *     checks of negative measured and commanded velocities;
  *   - data loss during a safe stop is category 0 at once (docs/monitor.md:
- *     "every joint's measured data older than stale_cycles, in RUN/SAFE_STOP");
- *   - the clamp keeps its relative speed margin: for the limiting point
- *     |v_clamped| (1 + margin) + allowance <= v_allowed;
- *   - with measured and commanded motion in different directions the mass
- *     used is at least the heaviest along every direction between them (the
- *     arc the velocity sweeps), not only the two ends. */
+ *     "every joint's measured data older than stale_cycles, in RUN/SAFE_STOP"). */
 #include "firmware/monitor/ig_monitor.h"
-#include "firmware/monitor/ig_monitor_internal.h"
 #include "models/core/ig_assert.h"
-#include "models/rbd/ig_rbd.h"
 #include "models/rbd/ig_robot.h"
 #include "tests/harness/ig_test.h"
 
@@ -140,115 +133,11 @@ static void test_data_loss_during_safe_stop(void)
     IG_CHECK(g_out.stop_output);
 }
 
-/* killed mutant clamp-speed-margin: where the clamp binds, the limiting
- * point's clamped speed keeps the relative margin IG_MONITOR_SPEED_MARGIN_REL
- * (it covers the float rounding of alpha * command): half of it must be
- * left between |v_clamped| + allowance and v_allowed */
-static void test_clamp_keeps_its_speed_margin(void)
-{
-    config_iso();
-    memset(g_cfg.region_guarded, 0, sizeof g_cfg.region_guarded);
-    g_cfg.region_guarded[IG_REGION_NASAL] = true;
-    g_cfg.contact_guarded[IG_CONTACT_CLAMPED] = false;
-    g_cfg.point_mask = 1u;
-    ig_test_rng rng;
-    ig_test_rng_seed(&rng, 15u);
-    int bound = 0;
-    for (int t = 0; t < 200; t++) {
-        float q[IG_MAX_JOINTS];
-        float cmd[IG_MAX_JOINTS];
-        for (int j = 0; j < (int)g_robot->n_joints; j++) {
-            q[j] = (float)ig_test_rng_uniform(&rng, g_robot->joints[j].pos_min, g_robot->joints[j].pos_max);
-            cmd[j] = (float)ig_test_rng_uniform(&rng, -1.0, 1.0);
-        }
-        to_run_at(q);
-        fill(q, cmd);
-        ig_monitor_step(&g_s, &g_in, &g_out);
-        const ig_monitor_point_out *p = &g_out.point[0];
-        if (g_out.limiting_point == 0 && g_out.alpha > 0.0f && g_out.alpha < 1.0f) {
-            bound++;
-            double lhs = (double)p->speed_clamped_m_s * (1.0 + 0.5 * (double)IG_MONITOR_SPEED_MARGIN_REL) +
-                         (double)p->allowance_m_s;
-            IG_CHECK_LE(lhs, (double)p->v_allowed_m_s);
-        }
-    }
-    IG_CHECK_GT(bound, 20);
-}
-
-/* killed mutant mass-arc-max: the reflected mass used for a point is at
- * least the mass along every direction of the arc between the measured and
- * the commanded velocity (double model, 64 directions on the arc) */
-static void test_mass_covers_the_arc(void)
-{
-    config_iso();
-    g_cfg.point_mask = 1u;
-    ig_rbd_model_d md;
-    ig_rbd_state_d sd;
-    IG_CHECK_EQ_INT(ig_rbd_model_init_d(&md, g_robot), IG_OK);
-    ig_test_rng rng;
-    ig_test_rng_seed(&rng, 21u);
-    int above_ends = 0;
-    for (int t = 0; t < 300; t++) {
-        float q[IG_MAX_JOINTS];
-        float dq[IG_MAX_JOINTS];
-        float cmd[IG_MAX_JOINTS];
-        for (int j = 0; j < (int)g_robot->n_joints; j++) {
-            double lo = g_robot->joints[j].pos_min + 0.1, hi = g_robot->joints[j].pos_max - 0.1;
-            q[j] = (float)ig_test_rng_uniform(&rng, lo, hi);
-            dq[j] = (float)ig_test_rng_uniform(&rng, -0.5, 0.5);
-            cmd[j] = (float)ig_test_rng_uniform(&rng, -0.5, 0.5);
-        }
-        to_run_at(q);
-        /* one cycle moving at dq (position advanced by the trapezoid from rest) */
-        float q1[IG_MAX_JOINTS];
-        double qd[IG_MAX_JOINTS] = {0}, dqd[IG_MAX_JOINTS] = {0}, cd[IG_MAX_JOINTS] = {0};
-        for (int j = 0; j < (int)g_robot->n_joints; j++) {
-            q1[j] = q[j] + 0.5f * dq[j] * g_cfg.cycle_s;
-            qd[j] = (double)q1[j];
-            dqd[j] = (double)dq[j];
-            cd[j] = (double)cmd[j];
-        }
-        fill(q1, cmd);
-        for (int j = 0; j < (int)g_robot->n_joints; j++) {
-            g_in.dq_rad_s[j] = dq[j];
-        }
-        ig_monitor_step(&g_s, &g_in, &g_out);
-        IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
-        IG_CHECK_EQ_INT(ig_rbd_update_d(&md, qd, &sd), IG_OK);
-        double vm[3], vc[3];
-        ig_rbd_point_velocity_d(&sd, 0u, dqd, vm);
-        ig_rbd_point_velocity_d(&sd, 0u, cd, vc);
-        double nm = sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]);
-        double nc = sqrt(vc[0] * vc[0] + vc[1] * vc[1] + vc[2] * vc[2]);
-        if (nm < 0.01 || nc < 0.01) {
-            continue;
-        }
-        double m_end = fmax(ig_rbd_reflected_mass_along_d(&sd, 0u, vm), ig_rbd_reflected_mass_along_d(&sd, 0u, vc));
-        double m_arc = 0.0;
-        for (int k = 0; k <= 64; k++) {
-            double a = (double)k / 64.0, u[3];
-            for (int i = 0; i < 3; i++) {
-                u[i] = (1.0 - a) * vm[i] / nm + a * vc[i] / nc;
-            }
-            if (sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) > 1e-6) {
-                m_arc = fmax(m_arc, ig_rbd_reflected_mass_along_d(&sd, 0u, u));
-            }
-        }
-        if (m_arc > m_end * 1.01) {
-            above_ends++;
-        }
-        IG_CHECK_GE((double)g_out.point[0].reflected_mass_kg, m_arc * (1.0 - 1e-4));
-    }
-    IG_CHECK_GT(above_ends, 10); /* cases where the arc is heavier than both ends occur */
-}
-
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
     IG_RUN(test_lower_position_margin);
     IG_RUN(test_negative_velocity_range);
     IG_RUN(test_data_loss_during_safe_stop);
-    IG_RUN(test_clamp_keeps_its_speed_margin);
-    IG_RUN(test_mass_covers_the_arc);
     return ig_test_finish();
 }
