@@ -21,17 +21,24 @@
  *     model-uncertainty factor;
  *  4. clamp: alpha in [0,1], the largest factor so that for every point
  *     alpha*|v_cmd| + allowance <= v_allowed(reflected mass);
- *  5. supervise: drives not following, persistent input faults -> safe stop
- *     (category 1: bounded deceleration, then the stop output); loss of all
- *     joint data, internal error, model failure -> stop output at once
+ *  5. supervise: persistent command faults, a second command sender, an
+ *     overspeed while the speed already falls along the stop ramp -> safe
+ *     stop (category 1: a monitored ramp, SS1-r: the stop output the cycle
+ *     any joint or monitored point leaves the deceleration envelope, else at
+ *     standstill or the timeout); drives not following (overspeed), persistent
+ *     measured-data faults, loss of all joint data, internal error, model
+ *     failure, the integrity events (cycle break, measured-data second
+ *     sender, foreign frame on an own id, restart) -> stop output at once
  *     (category 0);
  *  6. outputs: everything the step decided.
  *
  * State machine (every transition is logged in the outputs):
  *   START_UP  --valid, consistent data for startup_cycles-->  RUN
  *   RUN       --category-1 fault-->  SAFE_STOP  --standstill or timeout-->  FAULT
+ *   SAFE_STOP --envelope left / measured data rejected-->  FAULT (at once)
  *   any       --category-0 fault-->  FAULT (stop output at once)
  *   FAULT     --reset request at standstill with valid data-->  START_UP
+ * No other path leaves FAULT: every fault is latched until that reset.
  * The stop output is asserted (true) in START_UP and FAULT and once a safe
  * stop has ended; it is released only in RUN and during the SAFE_STOP ramp.
  * A configuration refused by ig_monitor_init leaves the state in FAULT with

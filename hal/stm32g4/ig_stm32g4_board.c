@@ -17,6 +17,12 @@
 #define RCC_AHB2ENR REG(0x4002104Cu)
 #define RCC_APB1ENR1 REG(0x40021058u)
 #define RCC_CCIPR REG(0x40021088u)
+#define RCC_CSR REG(0x40021094u) /* reset flags (RM0440 RCC_CSR) */
+#define RCC_CSR_RMVF ((uint32_t)1u << 23)
+#define RCC_CSR_SFTRSTF ((uint32_t)1u << 28)
+#define RCC_CSR_IWDGRSTF ((uint32_t)1u << 29)
+#define RCC_CSR_WWDGRSTF ((uint32_t)1u << 30)
+#define RCC_CSR_LPWRRSTF ((uint32_t)1u << 31)
 #define RCC_CR_HSEON ((uint32_t)1u << 16)
 #define RCC_CR_HSERDY ((uint32_t)1u << 17)
 #define RCC_CR_PLLON ((uint32_t)1u << 24)
@@ -471,4 +477,12 @@ ig_status ig_stm32g4_board_init_can2(ig_stm32g4_board *b, ig_fdcan *can2, const 
     hal_drv->ops = &ig_stm32g4_can2_hal_ops;
     hal_drv->ctx = b;
     return IG_OK;
+}
+
+bool ig_stm32g4_reset_was_unclean(void)
+{
+    const uint32_t csr = RCC_CSR;
+    const uint32_t unclean = RCC_CSR_SFTRSTF | RCC_CSR_IWDGRSTF | RCC_CSR_WWDGRSTF | RCC_CSR_LPWRRSTF;
+    RCC_CSR = csr | RCC_CSR_RMVF; /* clear the flags for the next reset */
+    return (csr & unclean) != 0u;
 }

@@ -69,4 +69,11 @@ extern const ig_hal_ops ig_stm32g4_can2_hal_ops;
  * slowest... see the .c). IG_E_RANGE beyond the longest timeout. Pure. */
 ig_status ig_stm32g4_iwdg_divider(uint32_t timeout_ms, uint32_t *pr, uint32_t *rlr);
 
+/* The last reset was a watchdog (IWDG/WWDG), software or low-power reset
+ * (RM0440 RCC_CSR flags), i.e. not a power-on, brown-out or reset-pin
+ * start: the firmware restarted without a clean stop, and the monitor
+ * latches IG_MONITOR_FAULT_RESTART (ig_app_note_restart). Clears the flags
+ * (RMVF). Call once, at start-up. */
+bool ig_stm32g4_reset_was_unclean(void);
+
 #endif

@@ -80,6 +80,9 @@ void ig_firmware_main(void)
         return;
     }
 #endif
+    if (ig_stm32g4_reset_was_unclean()) {
+        ig_app_note_restart(&app); /* a watchdog or software reset: FAULT until a reset at standstill */
+    }
     if (ig_hal_tick_start(&hal, app_cfg.cycle_us) != IG_OK) {
         return;
     }
