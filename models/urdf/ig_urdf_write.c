@@ -1,6 +1,8 @@
 /* ig_urdf_write: the C writer for imported descriptions (see the header). */
 #include "models/urdf/ig_urdf_write.h"
 
+#include "models/rbd/ig_surface.h"
+
 #include <errno.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -128,6 +130,59 @@ static void tb_inertial(text_buf *t, const ig_inertial *in)
     tb_printf(t, "}");
 }
 
+/* The arm's surface for the monitor (models/rbd/ig_surface.h): the
+ * documented default along the skeleton - one capsule per moving link from
+ * its joint origin to the next joint origin (the last link: to the flange),
+ * radius IG_SURFACE_DEFAULT_RADIUS_M, joint accelerations
+ * IG_SURFACE_DEFAULT_ACCEL_RAD_S2 - because the URDF's <collision>
+ * geometry is not read (yet): replace the radii and ends by the arm's own
+ * outline, and the accelerations by the drives' limits. */
+static void write_surface(text_buf *t, const ig_urdf_robot *r)
+{
+    const ig_robot_desc *d = &r->desc;
+    static const double k_zero3[3] = {0.0, 0.0, 0.0};
+    tb_printf(t, "\n/* The surface the monitor bounds (models/rbd/ig_surface.h): the default along\n"
+                 " * the skeleton (<collision> geometry is not read): one capsule per link from its\n"
+                 " * joint origin to the next joint origin (the last link: to the flange), radius\n"
+                 " * %g m, joint accelerations %g rad/s^2 - assumptions: replace them by the arm's\n"
+                 " * outline and its drives' limits. Give it to the monitor as\n"
+                 " * ig_monitor_config.surface = &ig_surface_desc_%s. */\n",
+              IG_SURFACE_DEFAULT_RADIUS_M, IG_SURFACE_DEFAULT_ACCEL_RAD_S2, r->name);
+    tb_printf(t, "extern const ig_surface_desc ig_surface_desc_%s;\n\n", r->name);
+    tb_printf(t, "const ig_surface_desc ig_surface_desc_%s = {\n    ", r->name);
+    tb_cstr(t, d->name);
+    tb_printf(t, ",\n    \"default along the skeleton (ig-sim urdf2c): radius and accelerations assumed\",\n");
+    tb_printf(t, "    %uu,\n    {\n", (unsigned)d->n_joints);
+    for (uint8_t k = 0u; k < IG_MAX_CAPSULES; k++) {
+        if (k < d->n_joints) {
+            const double *next = ((k + 1u) < d->n_joints) ? d->joints[k + 1u].origin_xyz_m : d->flange_xyz_m;
+            tb_printf(t, "        {");
+            tb_cstr(t, d->joints[k].name);
+            tb_printf(t, ", %uu, ", (unsigned)k);
+            tb_vec(t, k_zero3, 3u);
+            tb_printf(t, ", ");
+            tb_vec(t, next, 3u);
+            tb_printf(t, ", ");
+            tb_num(t, IG_SURFACE_DEFAULT_RADIUS_M);
+            tb_printf(t, "}, /* link '");
+            tb_comment_text(t, r->child_links[k]);
+            tb_printf(t, "' */\n");
+        } else {
+            tb_printf(t, "        {NULL, 0u, ");
+            tb_vec(t, k_zero3, 3u);
+            tb_printf(t, ", ");
+            tb_vec(t, k_zero3, 3u);
+            tb_printf(t, ", 0.0}, /* unused */\n");
+        }
+    }
+    tb_printf(t, "    },\n    {");
+    for (uint8_t k = 0u; k < IG_MAX_JOINTS; k++) {
+        tb_printf(t, "%s", (k > 0u) ? ", " : "");
+        tb_num(t, (k < d->n_joints) ? IG_SURFACE_DEFAULT_ACCEL_RAD_S2 : 0.0);
+    }
+    tb_printf(t, "},\n};\n");
+}
+
 ig_status ig_urdf_write_c_text(const ig_urdf_robot *r, char **text, size_t *len)
 {
     if ((r == NULL) || (text == NULL) || (len == NULL)) {
@@ -176,7 +231,7 @@ ig_status ig_urdf_write_c_text(const ig_urdf_robot *r, char **text, size_t *len)
                       " *     frame of the moving link that carries them).\n");
     }
     tb_printf(&t, " * Generated file: regenerate rather than edit, or note every edit here. */\n");
-    tb_printf(&t, "#include \"models/rbd/ig_robot.h\"\n\n");
+    tb_printf(&t, "#include \"models/rbd/ig_robot.h\"\n#include \"models/rbd/ig_surface.h\"\n\n");
     tb_printf(&t, "extern const ig_robot_desc ig_robot_desc_%s;\n\n", r->name);
     tb_printf(&t, "const ig_robot_desc ig_robot_desc_%s = {\n    ", r->name);
     tb_cstr(&t, d->name);
@@ -254,6 +309,7 @@ ig_status ig_urdf_write_c_text(const ig_urdf_robot *r, char **text, size_t *len)
     tb_printf(&t, "    },\n    %s,\n    ", d->has_tool ? "true" : "false");
     tb_inertial(&t, &d->tool);
     tb_printf(&t, ",\n};\n");
+    write_surface(&t, r);
     if (t.failed) {
         free(t.buf);
         return IG_E_IO;

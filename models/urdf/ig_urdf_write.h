@@ -2,7 +2,12 @@
  * definition `const ig_robot_desc ig_robot_desc_NAME` that compiles under
  * the project's warning flags (-std=c99 -Wall -Wextra -Wpedantic
  * -Wconversion ... -Werror) and in freestanding builds (it includes only
- * models/rbd/ig_robot.h). Host only.
+ * models/rbd/ig_robot.h and models/rbd/ig_surface.h). After the
+ * description it writes `const ig_surface_desc ig_surface_desc_NAME`, the
+ * arm's surface for the monitor: the documented default along the skeleton
+ * (one capsule per link, IG_SURFACE_DEFAULT_RADIUS_M and
+ * IG_SURFACE_DEFAULT_ACCEL_RAD_S2; the URDF's <collision> geometry is not
+ * read yet). Host only.
  *
  * The file opens with a citation comment naming the URDF file, the robot,
  * the chain and what the importer derived (merged links, composed fixed
