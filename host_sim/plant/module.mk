@@ -20,7 +20,7 @@ DEMO_CMD := build/ig-demo
 
 # HIL over vcan (one with_vcan.sh run; user-mode Linux when the kernel has no
 # vcan, then bus-synchronous pacing: docs/simulator.md)
-TEST_SCRIPTS += tests/hil/hil_vcan.sh
+TEST_SCRIPTS += tests/hil/hil_vcan.sh tests/hil/test_second_sender_vcan.sh
 # the CiA 402 gateway on vcan0 + vcan1 with a python-can CANopen master
 TEST_SCRIPTS += tests/hil/test_cia402_gateway.sh
 .PHONY: hil
