@@ -38,6 +38,15 @@ for path, tag, want in (("docs/protocol.md", "busload-table", tables),
     # outside the generated block no load figure may be typed by hand
     typed = [m.group(0) for m in re.finditer(r"\d+(\.\d+)? ?%[^.\n|]{0,25}(Mbit|kbit|bus)", rest)]
     result("%s: no hand-typed bus-load figure outside the generated block" % path, not typed, ", ".join(typed[:3]))
+# nor anywhere else in the docs (they point at the tables instead)
+import glob
+others = []
+for path in sorted(glob.glob("docs/*.md")) + ["README.md"]:
+    if path in ("docs/protocol.md", "docs/configuration.md"):
+        continue
+    others += ["%s: %s" % (path, m.group(0)) for m in
+               re.finditer(r"\d+(\.\d+)? ?%[^.\n|]{0,25}(Mbit|kbit|bus)", open(path).read())]
+result("no other doc (docs/*.md, README.md) types a bus-load figure by hand", not others, "; ".join(others[:3]))
 pct = int(guideline) / 1e4 if guideline else -1
 result("the threshold in the tables is IG_BUSLOAD_GUIDELINE_PPM (%g %%)" % pct,
        ("Refused above %.0f %%" % pct) in tables)
