@@ -179,6 +179,47 @@ static void test_standstill_forces_are_finite(void)
     }
 }
 
+/* The monitor's one assumption beyond the model's data (docs/monitor.md):
+ * above the map's top mass (2,000 kg) the force at a fixed energy m v^2
+ * does not grow with the mass. Sampled where the model has data, from
+ * 500 kg up to its 2,000 kg limit, every region and contact case, three
+ * energies (the trend the assumption extends). Below, the force at a
+ * fixed energy is NOT monotone in mass (why the monitor uses the
+ * intervals' energy capacities instead of one corner). */
+static void test_force_at_fixed_energy_falls_for_heavy_masses(void)
+{
+    ig_collision_params par;
+    ig_collision_params_default(&par);
+    const double masses[] = {500.0, 1000.0, 1500.0, 2000.0};
+    const double energies[] = {0.05, 0.5, 4.0};
+    double rise_light = 0.0;
+    for (int r = 0; r < (int)IG_REGION_COUNT; r++) {
+        for (int c = 0; c < (int)IG_CONTACT_COUNT; c++) {
+            for (int k = 0; k < 3; k++) {
+                double prev = 1e300;
+                for (int i = 0; i < 4; i++) {
+                    ig_injury_indices ii;
+                    const double v = sqrt(energies[k] / masses[i]);
+                    IG_CHECK_EQ_INT(ig_collision_simulate(&par, (ig_region)r, masses[i], v, (ig_contact_case)c, &ii, NULL),
+                                    IG_OK);
+                    IG_CHECK_LE(ii.peak_force_N, prev * (1.0 + 1e-6));
+                    prev = ii.peak_force_N;
+                }
+            }
+            /* the light side: the force at 4.6 J from 10 kg to 66 kg */
+            ig_injury_indices a;
+            ig_injury_indices b;
+            IG_CHECK_EQ_INT(ig_collision_simulate(&par, (ig_region)r, 10.0, sqrt(4.6 / 10.0), (ig_contact_case)c, &a, NULL),
+                            IG_OK);
+            IG_CHECK_EQ_INT(ig_collision_simulate(&par, (ig_region)r, 66.0, sqrt(4.6 / 66.0), (ig_contact_case)c, &b, NULL),
+                            IG_OK);
+            rise_light = fmax(rise_light, b.peak_force_N / a.peak_force_N);
+        }
+    }
+    printf("  at a fixed energy, 10 -> 66 kg: the force rises by up to %.1f %% (not monotone below the heavy end)\n",
+           100.0 * (rise_light - 1.0));
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -186,5 +227,6 @@ int main(int argc, char **argv)
     IG_RUN(test_freeze_sweep_iiwa14);
     IG_RUN(test_freeze_sweep_panda);
     IG_RUN(test_standstill_forces_are_finite);
+    IG_RUN(test_force_at_fixed_energy_falls_for_heavy_masses);
     return ig_test_finish();
 }
