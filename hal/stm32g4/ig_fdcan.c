@@ -155,13 +155,50 @@ static ig_status leave_config(ig_fdcan *c)
     return wait_init(c, false) ? IG_OK : IG_E_TIMEOUT;
 }
 
+#ifdef IG_FDCAN_CLASSIC_ONLY
+/* frame <-> ring element (len <= IG_FDCAN_RING_DATA checked by the callers) */
+static void ring_store(ig_fdcan_ring_frame *e, const ig_can_frame *f)
+{
+    e->id = f->id;
+    e->len = f->len;
+    e->flags = f->flags;
+    e->reserved = f->reserved;
+    e->rx_time_us = f->rx_time_us;
+    for (uint32_t i = 0u; i < IG_FDCAN_RING_DATA; i++) {
+        e->data[i] = f->data[i];
+    }
+}
+static void ring_load(ig_can_frame *f, const ig_fdcan_ring_frame *e)
+{
+    f->id = e->id;
+    f->len = e->len;
+    f->flags = e->flags;
+    f->reserved = e->reserved;
+    f->rx_time_us = e->rx_time_us;
+    for (uint32_t i = 0u; i < IG_CAN_MAX_DATA; i++) {
+        f->data[i] = (i < IG_FDCAN_RING_DATA) ? e->data[i] : 0u;
+    }
+}
+#define RING_STORE(e, f) ring_store((e), (f))
+#define RING_LOAD(f, e) ring_load((f), (e))
+#else
+#define RING_STORE(e, f) (*(e) = *(f))
+#define RING_LOAD(f, e) (*(f) = *(e))
+#endif
+
 static void rx_push(ig_fdcan *c, const ig_can_frame *f)
 {
+#ifdef IG_FDCAN_CLASSIC_ONLY
+    if (f->len > IG_FDCAN_RING_DATA) {
+        c->status.rx_overflows++; /* an FD frame the classic rings cannot hold */
+        return;
+    }
+#endif
     if ((c->rx_head - c->rx_tail) >= IG_FDCAN_RING) {
         c->status.rx_overflows++;
         return;
     }
-    c->rx_ring[c->rx_head & RING_MASK] = *f;
+    RING_STORE(&c->rx_ring[c->rx_head & RING_MASK], f);
     c->rx_head++;
 }
 
@@ -352,7 +389,13 @@ static uint32_t service_tx(ig_fdcan *c)
     /* FIFO mode fills the buffers consecutively from the put index */
     for (uint32_t k = 0u; (k < free_n) && (c->tx_tail != c->tx_head); k++) {
         uint32_t idx = (pi + k) % IG_FDCAN_TX_ELEMS;
+#ifdef IG_FDCAN_CLASSIC_ONLY
+        ig_can_frame f;
+        ring_load(&f, &c->tx_ring[c->tx_tail & RING_MASK]);
+        write_element(c->ram->tx_buffer[idx], &f);
+#else
         write_element(c->ram->tx_buffer[idx], &c->tx_ring[c->tx_tail & RING_MASK]);
+#endif
         c->tx_tail++;
         add |= 1u << idx;
     }
@@ -434,6 +477,9 @@ void ig_fdcan_service(ig_fdcan *c)
 static bool config_valid(const ig_fdcan_config *cfg)
 {
     bool ok = (cfg->kernel_hz > 0u) && (cfg->nominal_bps >= 10000u) && (cfg->nominal_bps <= 1000000u);
+#ifdef IG_FDCAN_CLASSIC_ONLY
+    ok = ok && (!cfg->fd); /* the rings keep 8 data bytes */
+#endif
     ok = ok && (cfg->nominal_sample_permille >= 500u) && (cfg->nominal_sample_permille <= 950u);
     if (cfg->data_bps != 0u) {
         ok = ok && cfg->fd && (cfg->data_bps >= cfg->nominal_bps) && (cfg->data_bps <= 8000000u);
@@ -554,7 +600,7 @@ ig_status ig_fdcan_send(void *ctx, const ig_can_frame *frame)
         c->status.tx_full++;
         st = IG_E_FULL;
     } else {
-        c->tx_ring[c->tx_head & RING_MASK] = *frame;
+        RING_STORE(&c->tx_ring[c->tx_head & RING_MASK], frame);
         c->tx_head++;
         clear |= service_tx(c);
     }
@@ -576,7 +622,7 @@ ig_status ig_fdcan_receive(void *ctx, ig_can_frame *frame)
     lock(c);
     ig_fdcan_service(c);
     if (c->rx_tail != c->rx_head) {
-        *frame = c->rx_ring[c->rx_tail & RING_MASK];
+        RING_LOAD(frame, &c->rx_ring[c->rx_tail & RING_MASK]);
         c->rx_tail++;
         st = IG_OK;
     }

@@ -41,6 +41,30 @@
 #include "models/core/ig_status.h"
 
 #define IG_FDCAN_RING 32u      /* frames per software ring (power of 2) */
+
+/* The rings' element. Default: the HAL's frame (CAN FD, 64 data bytes, 80
+ * bytes a frame). Built with -DIG_FDCAN_CLASSIC_ONLY (the CiA 402 gateway
+ * image, whose two segments are classic CAN: firmware/targets/stm32g4/module.mk)
+ * an element keeps 8 data bytes (24 bytes a frame), so two instances fit the
+ * 32 KiB RAM budget with the same ring length; ig_fdcan_init then refuses a
+ * configuration with fd, sends refuse FD frames (as for any classic
+ * configuration) and a received frame longer than 8 bytes (impossible with
+ * FDOE off) is dropped and counted as an rx overflow. Every object that
+ * sees struct ig_fdcan must be built with the same setting. */
+#ifdef IG_FDCAN_CLASSIC_ONLY
+#define IG_FDCAN_RING_DATA 8u
+typedef struct {
+    uint32_t id;
+    uint8_t len;
+    uint8_t flags;
+    uint16_t reserved;
+    uint64_t rx_time_us;
+    uint8_t data[IG_FDCAN_RING_DATA];
+} ig_fdcan_ring_frame;
+#else
+#define IG_FDCAN_RING_DATA IG_CAN_MAX_DATA
+typedef ig_can_frame ig_fdcan_ring_frame;
+#endif
 #define IG_FDCAN_INIT_POLLS 100000u /* bound of every wait for CCCR.INIT */
 
 /* One bit timing: bit time = (1 + tseg1 + tseg2) time quanta of
@@ -107,10 +131,10 @@ typedef struct {
     bool recovery_requested;
     uint8_t n_std_filters;
     uint8_t n_ext_filters;
-    ig_can_frame rx_ring[IG_FDCAN_RING];
+    ig_fdcan_ring_frame rx_ring[IG_FDCAN_RING];
     uint32_t rx_head; /* next write; free-running */
     uint32_t rx_tail; /* next read */
-    ig_can_frame tx_ring[IG_FDCAN_RING];
+    ig_fdcan_ring_frame tx_ring[IG_FDCAN_RING];
     uint32_t tx_head;
     uint32_t tx_tail;
     ig_hal_can_status status;

@@ -162,6 +162,7 @@ static void test_controller_frames(void)
     IG_CHECK_EQ_U(tx_id(&regs2, &ram2), 0xFFFFu);
 }
 
+#ifndef IG_TEST_FDCAN_GATEWAY_NO_MAIN /* tests/unit/test_fdcan_classic.c reuses the cases */
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -169,3 +170,4 @@ int main(int argc, char **argv)
     IG_RUN(test_controller_frames);
     return ig_test_finish();
 }
+#endif

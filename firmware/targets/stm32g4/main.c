@@ -16,12 +16,23 @@
 #include "firmware/app/ig_gateway.h"
 #include "hal/stm32g4/ig_stm32g4_board.h"
 #include "models/rbd/ig_robot.h"
+#ifdef IG_FW_ROBOT_DESC
+#include "models/rbd/robots/ig_robots_shipped.h"
+#endif
 
 #ifndef IG_FW_ROBOT
 #define IG_FW_ROBOT "panda"
 #endif
 #ifndef IG_FW_RATE_HZ
 #define IG_FW_RATE_HZ 1000u
+#endif
+/* IG_FW_ROBOT_DESC (the gateway image): the robot's description by its
+ * symbol, so the image links only that robot (its description and surface
+ * tables) instead of every shipped one through ig_robot_find's table */
+#ifdef IG_FW_ROBOT_DESC
+#define IG_FW_ROBOT_PTR (&IG_FW_ROBOT_DESC)
+#else
+#define IG_FW_ROBOT_PTR ig_robot_find(IG_FW_ROBOT)
 #endif
 #ifndef IG_FW_BUILD_ID
 #define IG_FW_BUILD_ID 0u
@@ -56,14 +67,14 @@ void ig_firmware_main(void)
     static ig_fdcan can2;
     static ig_hal hal_drv;
     static ig_hal hal_app;
-    if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_CIA402, IG_FW_RATE_HZ) !=
+    if (ig_app_config_default(&app_cfg, IG_FW_ROBOT_PTR, IG_APP_PROFILE_CIA402, IG_FW_RATE_HZ) !=
         IG_OK) {
         return;
     }
     app_cfg.cia402_gateway = true;
     ig_cia402_config_supervise(&app_cfg.cia402);
 #else
-    if (ig_app_config_default(&app_cfg, ig_robot_find(IG_FW_ROBOT), IG_APP_PROFILE_NATIVE, IG_FW_RATE_HZ) !=
+    if (ig_app_config_default(&app_cfg, IG_FW_ROBOT_PTR, IG_APP_PROFILE_NATIVE, IG_FW_RATE_HZ) !=
         IG_OK) {
         return;
     }

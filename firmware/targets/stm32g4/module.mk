@@ -55,19 +55,31 @@ build/stm32g4/impactguard.bin: build/stm32g4/impactguard.elf
 build/stm32g4/impactguard.hex: build/stm32g4/impactguard.elf
 	arm-none-eabi-objcopy -O ihex $< $@
 
-# the CiA 402 gateway image (FDCAN1 controller segment, FDCAN2 drive segment):
-# the same sources, main.c with -DIG_FW_GATEWAY (built by make firmware,
-# checked like the default image by check_firmware.sh --image)
+# The CiA 402 gateway image (FDCAN1 controller segment, FDCAN2 drive segment),
+# within the same budget and linker script as the one-bus image (checked by
+# check_firmware.sh for both). Three objects of its own:
+#  - main.c with -DIG_FW_GATEWAY and the robot's description by its symbol
+#    (-DIG_FW_ROBOT_DESC): only that robot linked, not all shipped ones;
+#  - ig_fdcan.c and the board with -DIG_FDCAN_CLASSIC_ONLY: both segments are
+#    classic CAN (the CiA 402 profile's bus), so the four rings keep 8 data
+#    bytes a frame instead of 64 (ig_fdcan.h); the gateway's ig_fdcan.o comes
+#    before libig_fs.a, so the archive's FD driver is not linked.
 FW_GW_RATE_HZ ?= 250
-FW_GW_OBJS := $(filter-out build/arm/obj/firmware/targets/stm32g4/main.o,$(FW_MCU_OBJS)) \
-              build/arm/obj/firmware/targets/stm32g4/main_gateway.o
-build/arm/obj/firmware/targets/stm32g4/main_gateway.o: firmware/targets/stm32g4/main.c
+FW_GW_DEFS := -DIG_FDCAN_CLASSIC_ONLY=1
+FW_GW_OBJS := $(filter-out build/arm/obj/firmware/targets/stm32g4/main.o build/arm/obj/hal/stm32g4/ig_stm32g4_board.o,$(FW_MCU_OBJS)) \
+              build/arm-gw/obj/firmware/targets/stm32g4/main_gateway.o build/arm-gw/obj/hal/stm32g4/ig_stm32g4_board_gateway.o \
+              build/arm-gw/obj/hal/stm32g4/ig_fdcan_gateway.o
+build/arm-gw/obj/firmware/targets/stm32g4/main_gateway.o: firmware/targets/stm32g4/main.c build/stm32g4/fw-config
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_FLAGS) -DIG_FW_GATEWAY=1 -DIG_FW_ROBOT='"$(FW_ROBOT)"' -DIG_FW_RATE_HZ=$(FW_GW_RATE_HZ)u -MMD -MP -c $< -o $@
-build/stm32g4/impactguard_gateway.elf: $(FW_GW_OBJS) build/arm/lib/libig_fs.a hal/stm32g4/stm32g474re_gateway.ld
+	$(ARM_CC) $(ARM_FLAGS) $(FW_GW_DEFS) -DIG_FW_GATEWAY=1 -DIG_FW_ROBOT='"$(FW_ROBOT)"' -DIG_FW_ROBOT_DESC=ig_robot_desc_$(FW_ROBOT) \
+	    -DIG_FW_RATE_HZ=$(FW_GW_RATE_HZ)u -DIG_FW_BUILD_INFO='"impactguard gateway robot=$(FW_ROBOT) rate_hz=$(FW_GW_RATE_HZ)"' -MMD -MP -c $< -o $@
+build/arm-gw/obj/hal/stm32g4/ig_%_gateway.o: hal/stm32g4/ig_%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_FLAGS) $(FW_GW_DEFS) -MMD -MP -c $< -o $@
+build/stm32g4/impactguard_gateway.elf: $(FW_GW_OBJS) build/arm/lib/libig_fs.a $(FW_LD)
 	@mkdir -p $(@D)
 	$(ARM_CC) -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -nostdlib -Wl,--gc-sections \
-	    -Wl,--fatal-warnings -T hal/stm32g4/stm32g474re_gateway.ld -Wl,-Map,build/stm32g4/impactguard_gateway.map -o $@ \
+	    -Wl,--fatal-warnings -T $(FW_LD) -Wl,-Map,build/stm32g4/impactguard_gateway.map -o $@ \
 	    $(FW_GW_OBJS) build/arm/lib/libig_fs.a -lgcc
 
 FIRMWARE_TARGETS += build/stm32g4/impactguard.elf build/stm32g4/impactguard.bin build/stm32g4/impactguard.hex \
