@@ -10,8 +10,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-typedef IG_SFX(ig_rbd_model) rbd_model;
-typedef IG_SFX(ig_rbd_state) rbd_state;
+typedef IG_SFX(ig_rbd_model) reflect_model;
+typedef IG_SFX(ig_rbd_state) reflect_state;
 typedef IG_SFX(ig_rbd_surface) rbd_surface;
 typedef IG_SFX(ig_rbd_twists) rbd_twists;
 
@@ -45,7 +45,7 @@ ig_status IG_SFX(ig_rbd_surface_init)(rbd_surface *sf, const ig_robot_desc *d, c
     if ((sf == NULL) || (d == NULL)) {
         return IG_E_ARG;
     }
-    static rbd_model check; /* init time only: the description must be a valid one */
+    static reflect_model check; /* init time only: the description must be a valid one */
     ig_status st = IG_SFX(ig_rbd_model_init)(&check, d);
     if (st != IG_OK) {
         return st;
@@ -202,7 +202,7 @@ ig_real IG_SFX(ig_rbd_arc_masses)(const ig_real lambda_inv[6], const ig_real u1[
     return IG_SFX(ig_rbd_mass_from_quad)(qmin);
 }
 
-void IG_SFX(ig_rbd_point_velocities)(const rbd_state *rbd, uint8_t p, const ig_real dq_a[], const ig_real dq_b[],
+void IG_SFX(ig_rbd_point_velocities)(const reflect_state *rbd, uint8_t p, const ig_real dq_a[], const ig_real dq_b[],
                                      ig_real va[3], ig_real vb[3])
 {
     ig_real a0 = ZERO;
@@ -237,7 +237,7 @@ void IG_SFX(ig_rbd_point_velocities)(const rbd_state *rbd, uint8_t p, const ig_r
     vb[2] = b2;
 }
 
-void IG_SFX(ig_rbd_link_twists)(const rbd_model *m, const rbd_state *s, const ig_real dq[], rbd_twists *t)
+void IG_SFX(ig_rbd_link_twists)(const reflect_model *m, const reflect_state *s, const ig_real dq[], rbd_twists *t)
 {
     const bool ok = (m != NULL) && (s != NULL) && s->valid && (s->n_joints == m->n_joints);
     IG_ASSERT(ok);
@@ -281,21 +281,26 @@ void IG_SFX(ig_rbd_link_twists)(const rbd_model *m, const rbd_state *s, const ig
     }
 }
 
-void IG_SFX(ig_rbd_capsule_ends)(const rbd_surface *sf, const rbd_state *s, uint8_t c, ig_real a[3], ig_real b[3])
+void IG_SFX(ig_rbd_capsule_ends)(const rbd_surface *sf, const reflect_state *s, uint8_t c, ig_real a[3], ig_real b[3])
 {
     const bool ok = (sf != NULL) && (s != NULL) && (c < sf->n_capsules) && ((uint32_t)c < (uint32_t)IG_MAX_CAPSULES) &&
                     (sf->link[c] < s->n_joints);
     IG_ASSERT(ok);
-    const uint32_t k = ok ? (uint32_t)sf->link[c] : 0u;
-    const uint32_t cc = ok ? (uint32_t)c : 0u;
-    const ig_real *r = s->link_rot[k];
-    const ig_real *o = s->link_pos_m[k];
-    const ig_real *pa = sf->a_m[cc];
-    const ig_real *pb = sf->b_m[cc];
     for (uint32_t i = 0u; i < 3u; i++) {
-        const ig_real *ri = &r[i * 3u];
-        a[i] = o[i] + ((ri[0] * pa[0]) + (ri[1] * pa[1]) + (ri[2] * pa[2]));
-        b[i] = o[i] + ((ri[0] * pb[0]) + (ri[1] * pb[1]) + (ri[2] * pb[2]));
+        a[i] = ZERO;
+        b[i] = ZERO;
+    }
+    if (ok) {
+        const uint32_t k = (uint32_t)sf->link[c];
+        const ig_real *r = s->link_rot[k];
+        const ig_real *o = s->link_pos_m[k];
+        const ig_real *pa = sf->a_m[c];
+        const ig_real *pb = sf->b_m[c];
+        for (uint32_t i = 0u; i < 3u; i++) {
+            const ig_real *ri = &r[(size_t)i * 3u];
+            a[i] = o[i] + ((ri[0] * pa[0]) + (ri[1] * pa[1]) + (ri[2] * pa[2]));
+            b[i] = o[i] + ((ri[0] * pb[0]) + (ri[1] * pb[1]) + (ri[2] * pb[2]));
+        }
     }
 }
 
@@ -343,7 +348,7 @@ void IG_SFX(ig_rbd_twist_norms)(const rbd_twists *t, ig_real wn[IG_MAX_JOINTS])
     }
 }
 
-void IG_SFX(ig_rbd_capsule_speed_bounds)(const rbd_surface *sf, const rbd_state *s, uint8_t c, const rbd_twists *ta,
+void IG_SFX(ig_rbd_capsule_speed_bounds)(const rbd_surface *sf, const reflect_state *s, uint8_t c, const rbd_twists *ta,
                                          const ig_real wn_a[], const rbd_twists *tb, const ig_real wn_b[],
                                          ig_real *speed_a, ig_real *speed_b, uint8_t *fast_end_b)
 {
@@ -360,7 +365,7 @@ void IG_SFX(ig_rbd_capsule_speed_bounds)(const rbd_surface *sf, const rbd_state 
     const ig_real *pa = sf->a_m[cc];
     const ig_real *pb = sf->b_m[cc];
     for (uint32_t i = 0u; i < 3u; i++) {
-        const ig_real *ri = &rot[i * 3u];
+        const ig_real *ri = &rot[(size_t)i * 3u];
         a[i] = o[i] + ((ri[0] * pa[0]) + (ri[1] * pa[1]) + (ri[2] * pa[2]));
         b[i] = o[i] + ((ri[0] * pb[0]) + (ri[1] * pb[1]) + (ri[2] * pb[2]));
     }
@@ -375,7 +380,7 @@ void IG_SFX(ig_rbd_capsule_speed_bounds)(const rbd_surface *sf, const rbd_state 
     *speed_b = INFLATE(IG_SFX(ig_sqrt)(b_faster ? bb : ba) + (wn_b[k] * r));
 }
 
-void IG_SFX(ig_rbd_link_energy_roots)(const rbd_state *s, const ig_real dq[], ig_real root_e[IG_MAX_JOINTS])
+void IG_SFX(ig_rbd_link_energy_roots)(const reflect_state *s, const ig_real dq[], ig_real root_e[IG_MAX_JOINTS])
 {
     const bool ok = (s != NULL) && s->valid;
     IG_ASSERT(ok);
@@ -396,7 +401,7 @@ void IG_SFX(ig_rbd_link_energy_roots)(const rbd_state *s, const ig_real dq[], ig
     }
 }
 
-void IG_SFX(ig_rbd_accel_energy_roots)(const rbd_surface *sf, const rbd_state *s, ig_real window_s,
+void IG_SFX(ig_rbd_accel_energy_roots)(const rbd_surface *sf, const reflect_state *s, ig_real window_s,
                                        ig_real root_e[IG_MAX_JOINTS])
 {
     const bool ok = (sf != NULL) && (s != NULL) && s->valid;

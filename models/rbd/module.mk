@@ -1,5 +1,5 @@
 # models/rbd: robot descriptions, kinematics, mass matrix, reflected mass.
-FS_SRCS      += models/rbd/ig_robot.c $(sort $(wildcard models/rbd/robots/ig_robot_*.c)) models/rbd/robots/ig_surface_shipped.c \
+FS_SRCS      += models/rbd/ig_robot.c $(sort $(wildcard models/rbd/robots/ig_robot_*.c)) models/rbd/robots/ig_surface_shipped.c models/rbd/ig_surface.c \
                 models/rbd/bench/ig_rbd_bench_configs.c
 FS_REAL_SRCS += models/rbd/ig_rbd.c models/rbd/ig_rbd_reflect.c models/rbd/bench/ig_rbd_bench_run.c
 

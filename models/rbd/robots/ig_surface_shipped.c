@@ -34,7 +34,8 @@
  *   20 rad/s^2 [U], the Panda's largest (as for the iiwa). */
 #include "models/rbd/ig_surface.h"
 
-#include <stddef.h>
+#include "models/rbd/robots/ig_robots_shipped.h"
+
 
 #define IG_SURF_MARGIN_M 0.01
 /* cos(pi/4) = sin(pi/4), for link7's turned frame and the hand frame */
@@ -58,7 +59,7 @@
 
 #define PANDA_ACCEL {15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0} /* [FA] */
 
-static const ig_surface_desc k_surface_panda = {
+const ig_surface_desc ig_surface_desc_panda = { // cppcheck-suppress misra-c2012-9.3 ; capsules[] is sized for the largest surface, trailing entries are zero and never read (n_capsules bounds every access)
     "panda",
     "Franka coarse link capsules (franka_description) + 10 mm; flange [P]; Franka joint acceleration limits",
     10u,
@@ -66,7 +67,7 @@ static const ig_surface_desc k_surface_panda = {
     PANDA_ACCEL,
 };
 
-static const ig_surface_desc k_surface_panda_hand = {
+const ig_surface_desc ig_surface_desc_panda_hand = { // cppcheck-suppress misra-c2012-9.3 ; capsules[] is sized for the largest surface, trailing entries are zero and never read (n_capsules bounds every access)
     "panda_hand",
     "as panda, plus the Franka hand estimated [U] (body and fingers to the TCP)",
     12u,
@@ -78,7 +79,7 @@ static const ig_surface_desc k_surface_panda_hand = {
     PANDA_ACCEL,
 };
 
-static const ig_surface_desc k_surface_iiwa14 = {
+const ig_surface_desc ig_surface_desc_iiwa14 = { // cppcheck-suppress misra-c2012-9.3 ; capsules[] is sized for the largest surface, trailing entries are zero and never read (n_capsules bounds every access)
     "iiwa14",
     "skeleton of the iiwa_stack URDF, radii estimated from KUKA's outline [U]; accelerations 20 rad/s^2 [U]",
     7u,
@@ -94,7 +95,7 @@ static const ig_surface_desc k_surface_iiwa14 = {
     {20.0, 20.0, 20.0, 20.0, 20.0, 20.0, 20.0},
 };
 
-static const ig_surface_desc k_surface_ur5e = {
+const ig_surface_desc ig_surface_desc_ur5e = { // cppcheck-suppress misra-c2012-9.3 ; capsules[] is sized for the largest surface, trailing entries are zero and never read (n_capsules bounds every access)
     "ur5e",
     "skeleton of UR's DH, radii estimated from UR's outline [U]; accelerations 20 rad/s^2 [U]",
     6u,
@@ -108,36 +109,3 @@ static const ig_surface_desc k_surface_ur5e = {
     },
     {20.0, 20.0, 20.0, 20.0, 20.0, 20.0, 0.0},
 };
-
-static const ig_surface_desc *const k_surfaces[] = {&k_surface_panda, &k_surface_panda_hand, &k_surface_iiwa14,
-                                                    &k_surface_ur5e};
-
-/* exact, case-sensitive name match without libc */
-static int same_name(const char *a, const char *b)
-{
-    if ((a == NULL) || (b == NULL)) {
-        return 0;
-    }
-    for (uint32_t i = 0u; i < 64u; i++) {
-        if (a[i] != b[i]) {
-            return 0;
-        }
-        if (a[i] == '\0') {
-            return 1;
-        }
-    }
-    return 0;
-}
-
-const ig_surface_desc *ig_surface_find(const ig_robot_desc *d)
-{
-    const ig_surface_desc *found = NULL;
-    if (d != NULL) {
-        for (uint32_t i = 0u; i < (uint32_t)(sizeof k_surfaces / sizeof k_surfaces[0]); i++) {
-            if ((found == NULL) && (same_name(d->name, k_surfaces[i]->robot) != 0)) {
-                found = k_surfaces[i];
-            }
-        }
-    }
-    return found;
-}
