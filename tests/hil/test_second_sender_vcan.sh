@@ -87,5 +87,34 @@ if [ "${SS_ALL:-0}" = 1 ]; then
     run_case classic250_0x120_4ms 120 4 classic
     run_case classic250_0x108_4ms 108 4 classic
 fi
+# --run-marker: a marker left by a run that did not end cleanly latches
+# FAULT (restart, code 27) at start-up; a clean safe stop removes it.
+touch "$W/marker"
+candump -L vcan0,100:7FF >"$W/marker.cd" 2>/dev/null &
+cdp=$!
+build/impactguard --can vcan0 --robot panda --rate 250 --config "$W/classic.cfg" --run-marker "$W/marker" \
+    "${MON_TICK[@]}" >"$W/marker.mon" 2>&1 &
+mon=$!
+sleep 0.3
+timeout -s TERM 300 build/ig-plant --can vcan0 --quiet "${PLANT_PACE[@]}" \
+    --scenario "$W/classic250.scn" >"$W/marker.out" 2>&1
+kill -TERM "$mon" 2>/dev/null
+mon_rc=0
+for _ in $(seq 1 50); do kill -0 "$mon" 2>/dev/null || break; sleep 0.2; done
+wait "$mon" || mon_rc=$?
+sleep 1
+kill -INT "$cdp" 2>/dev/null
+wait "$cdp" 2>/dev/null
+# STATUS (classic frame at 250 Hz): byte 2 bits 0..3 state, byte 6 fault code (docs/protocol.md)
+n_run=$(sed -n 's/.* 100#\(..\)\(..\)\(..\).*/\3/p' "$W/marker.cd" | grep -ciE '^.1$')
+last=$(grep ' 100#' "$W/marker.cd" | tail -1 | sed 's/.*#//')
+st=$(( 16#${last:5:1} ))
+fc=$(( 16#${last:12:2} ))
+if [ -n "$last" ] && [ "$st" = 3 ] && [ "$fc" = 27 ] && [ "$n_run" = 0 ] && [ ! -e "$W/marker" ] && [ $mon_rc = 0 ]; then
+    ok "run marker: FAULT (restart, code $fc) held for the whole run, never RUN; marker removed after the clean stop"
+else
+    bad "run marker: last STATUS $last (state $st, fault $fc), RUN frames $n_run, marker $( [ -e "$W/marker" ] && echo left || echo removed ), exit $mon_rc"
+fi
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
