@@ -29,7 +29,9 @@ W=$(mktemp -d /tmp/ss.XXXXXX)
 keep_logs() { kill $(jobs -p) 2>/dev/null; mkdir -p build/hil; rm -rf build/hil/second_sender; mv "$W" build/hil/second_sender 2>/dev/null || rm -rf "$W"; }
 trap keep_logs EXIT
 env_name="${WITH_VCAN_ENV:-?}"
-if [ "$env_name" = uml ]; then
+# UML and the qemu guest: bus-synchronous (real time in qemu is measured by
+# hil_vcan.sh's real-time part, at the rate the guest keeps)
+if [ "$env_name" = uml ] || [ "$env_name" = qemu ]; then
     MON_TICK=(--tick sync --tick-timeout-ms 3000)
     PLANT_PACE=(--pace sync --answer-timeout-ms 3000)
 else

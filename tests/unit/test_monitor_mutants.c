@@ -4,8 +4,11 @@
  *   - the lower position margin (pos_min - pos_margin_rad) and the range
  *     checks of negative measured and commanded velocities;
  *   - data loss during a safe stop is category 0 at once (docs/monitor.md:
- *     "every joint's measured data older than stale_cycles, in RUN/SAFE_STOP"). */
+ *     "every joint's measured data older than stale_cycles, in RUN/SAFE_STOP");
+ *   - the clamp keeps its relative speed margin: for the limiting named point
+ *     |v_clamped| (1 + margin / 2) + allowance <= v_allowed. */
 #include "firmware/monitor/ig_monitor.h"
+#include "firmware/monitor/ig_monitor_internal.h"
 #include "models/core/ig_assert.h"
 #include "models/rbd/ig_robot.h"
 #include "tests/harness/ig_test.h"
@@ -133,11 +136,100 @@ static void test_data_loss_during_safe_stop(void)
     IG_CHECK(g_out.stop_output);
 }
 
+/* killed mutant clamp-speed-margin: where the clamp binds, the limiting
+ * point's clamped speed keeps the relative margin IG_MONITOR_SPEED_MARGIN_REL
+ * (it covers the float rounding of alpha * command): half of it must be
+ * left between |v_clamped| + allowance and v_allowed */
+static void test_clamp_keeps_its_speed_margin(void)
+{
+    config_iso();
+    memset(g_cfg.region_guarded, 0, sizeof g_cfg.region_guarded);
+    g_cfg.region_guarded[IG_REGION_NASAL] = true;
+    g_cfg.contact_guarded[IG_CONTACT_CLAMPED] = false;
+    g_cfg.point_mask = 1u;
+    g_cfg.capsule_mask = 0u; /* the named point alone (the surface has its own tests) */
+    ig_test_rng rng;
+    ig_test_rng_seed(&rng, 15u);
+    int bound = 0;
+    for (int t = 0; t < 200; t++) {
+        float q[IG_MAX_JOINTS];
+        float cmd[IG_MAX_JOINTS];
+        for (int j = 0; j < (int)g_robot->n_joints; j++) {
+            q[j] = (float)ig_test_rng_uniform(&rng, g_robot->joints[j].pos_min, g_robot->joints[j].pos_max);
+            cmd[j] = (float)ig_test_rng_uniform(&rng, -1.0, 1.0);
+        }
+        to_run_at(q);
+        fill(q, cmd);
+        ig_monitor_step(&g_s, &g_in, &g_out);
+        const ig_monitor_point_out *p = &g_out.point[0];
+        if (g_out.limiting_point == 0 && g_out.alpha > 0.0f && g_out.alpha < 1.0f) {
+            bound++;
+            double lhs = (double)p->speed_clamped_m_s * (1.0 + 0.5 * (double)IG_MONITOR_SPEED_MARGIN_REL) +
+                         (double)p->allowance_m_s;
+            IG_CHECK_LE(lhs, (double)p->v_allowed_m_s);
+        }
+    }
+    IG_CHECK_GT(bound, 20);
+}
+
+/* killed mutant mon-reset-integrity: a reset request is refused in a cycle
+ * that still reports an integrity event (here a second sender on a command
+ * id), even at standstill with valid data; one without it is accepted */
+static void test_reset_refused_during_an_integrity_event(void)
+{
+    config_iso();
+    float q[IG_MAX_JOINTS];
+    mid(q);
+    to_run_at(q);
+    fill(q, NULL);
+    g_in.cycle_break = true;
+    ig_monitor_step(&g_s, &g_in, &g_out);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_CYCLE_BREAK);
+    /* a second sender on a command id in the reset's cycle (a cycle break
+     * there is latched again before the reset is looked at) */
+    fill(q, NULL);
+    g_in.cycle_break = false;
+    g_in.cmd_second_sender = true;
+    g_in.fault_reset_request = true;
+    ig_monitor_step(&g_s, &g_in, &g_out);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT); /* refused: the event is still there */
+    fill(q, NULL);
+    g_in.cmd_second_sender = false;
+    g_in.fault_reset_request = true;
+    ig_monitor_step(&g_s, &g_in, &g_out);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_START_UP); /* accepted without it */
+}
+
+/* killed mutant mon-meas-fault-cat0: rejected measured data persisting for
+ * input_fault_cycles + 1 cycles stop in category 0 even when the run of
+ * invalid inputs began with a command fault (joint 0's command is checked
+ * before joint 1's measurement, so the run's first kind is the command's) */
+static void test_persistent_measured_fault_is_category_0(void)
+{
+    config_iso();
+    float q[IG_MAX_JOINTS];
+    mid(q);
+    to_run_at(q);
+    for (int i = 0; i <= (int)g_cfg.input_fault_cycles; i++) {
+        fill(q, NULL);
+        g_in.dq_cmd_rad_s[0] = NAN;
+        g_in.dq_rad_s[1] = NAN;
+        ig_monitor_step(&g_s, &g_in, &g_out);
+    }
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
     IG_RUN(test_lower_position_margin);
     IG_RUN(test_negative_velocity_range);
     IG_RUN(test_data_loss_during_safe_stop);
+    IG_RUN(test_clamp_keeps_its_speed_margin);
+    IG_RUN(test_reset_refused_during_an_integrity_event);
+    IG_RUN(test_persistent_measured_fault_is_category_0);
     return ig_test_finish();
 }
