@@ -6,7 +6,9 @@
  *   - data loss during a safe stop is category 0 at once (docs/monitor.md:
  *     "every joint's measured data older than stale_cycles, in RUN/SAFE_STOP");
  *   - the clamp keeps its relative speed margin: for the limiting named point
- *     |v_clamped| (1 + margin / 2) + allowance <= v_allowed. */
+ *     |v_clamped| (1 + margin / 2) + allowance <= v_allowed;
+ *   - a reset is refused while an integrity event is reported; persistent
+ *     measured faults stop in category 0; a safe stop ends at its timeout. */
 #include "firmware/monitor/ig_monitor.h"
 #include "firmware/monitor/ig_monitor_internal.h"
 #include "models/core/ig_assert.h"
@@ -14,6 +16,7 @@
 #include "tests/harness/ig_test.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static ig_monitor_config g_cfg;
@@ -222,6 +225,58 @@ static void test_persistent_measured_fault_is_category_0(void)
     IG_CHECK(g_out.stop_output);
 }
 
+/* killed mutant mon-stop-timeout: a safe stop that neither reaches
+ * standstill nor leaves the SS1-r envelope ends at stop_timeout_cycles
+ * exactly (stop output, stop_by_timeout). The timeout is set to the ramp
+ * (300 cycles, the least the configuration accepts); the last joint follows
+ * the envelope from 0.8 rad/s, one cycle ahead of it and 0.004 rad/s above
+ * its ramp, so it is still above standstill_rad_s when the timeout comes;
+ * the command stays refused (NaN), a category-1 stop. */
+static void test_safe_stop_ends_at_the_timeout(void)
+{
+    config_iso();
+    g_cfg.stop_timeout_cycles = g_cfg.stop_ramp_cycles;
+    float q[IG_MAX_JOINTS];
+    mid(q);
+    to_run_at(q);
+    const int j6 = (int)g_robot->n_joints - 1;
+    const float w0 = 0.8f;
+    const float lag = ceilf(g_cfg.latency_s / g_cfg.cycle_s) + 1.0f;
+    float dq_prev = 0.0f;
+    int stop_cycles = 0;
+    bool stopping = false;
+    for (int i = 0; i < 2000 && g_out.state != IG_MONITOR_FAULT; i++) {
+        float w = w0;
+        if (stopping) {
+            float f = 1.0f - ((float)stop_cycles + 1.0f - lag) / (float)g_cfg.stop_ramp_cycles;
+            w = w0 * fminf(fmaxf(f, 0.0f), 1.0f) + 0.004f;
+            w = fminf(w, w0);
+        }
+        q[j6] += 0.5f * (dq_prev + w) * g_cfg.cycle_s; /* the trapezoid the consistency check expects */
+        dq_prev = w;
+        fill(q, NULL);
+        g_in.dq_rad_s[j6] = w;
+        if (i >= 2) {
+            g_in.dq_cmd_rad_s[0] = NAN;
+        }
+        ig_monitor_step(&g_s, &g_in, &g_out);
+        if (g_out.state == IG_MONITOR_SAFE_STOP) {
+            stopping = true;
+            stop_cycles++;
+        }
+    }
+    printf("  %s after %d SAFE_STOP cycles, by timeout %d\n", ig_monitor_fault_name(g_out.fault), stop_cycles,
+           g_out.stop_by_timeout ? 1 : 0);
+    IG_CHECK(stopping);
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_FAULT);
+    IG_CHECK_EQ_INT(g_out.fault, IG_MONITOR_FAULT_CMD_INVALID);
+    IG_CHECK(g_out.stop_by_timeout);
+    IG_CHECK(g_out.stop_output);
+    /* SAFE_STOP shown on the cycle the stop began and on stop_timeout_cycles
+     * - 1 ramp cycles after it; FAULT on the stop_timeout_cycles-th */
+    IG_CHECK_EQ_INT(stop_cycles, (int)g_cfg.stop_timeout_cycles);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -231,5 +286,6 @@ int main(int argc, char **argv)
     IG_RUN(test_clamp_keeps_its_speed_margin);
     IG_RUN(test_reset_refused_during_an_integrity_event);
     IG_RUN(test_persistent_measured_fault_is_category_0);
+    IG_RUN(test_safe_stop_ends_at_the_timeout);
     return ig_test_finish();
 }
