@@ -148,7 +148,9 @@ static void protection(ig_audit_log_result *res, replay *rp, const ig_audit_cand
         why = "E2E CRC mismatch (or counter 0xF)";
     } else if (st == IG_E_SEQUENCE) {
         if (rp->rx.last_e2e == IG_E2E_INITIAL) {
-            return; /* the first frame of an id only synchronises the receiver */
+            /* the first frame of a cyclic id only synchronises the receiver,
+             * as in the monitor; event ids never get here (IG_OK below) */
+            return;
         }
         why = (rp->rx.last_e2e == IG_E2E_REPEATED) ? "E2E counter repeated" : "E2E counter jumped (wrong sequence)";
     } else if (st == IG_E_FORMAT) {
@@ -181,6 +183,12 @@ static void apply_native(ig_audit_log_result *res, replay *rp, const ig_audit_ca
     if (st != IG_OK) {
         protection(res, rp, rec, line, st);
         return;
+    }
+    if (rp->rx.last_e2e == IG_E2E_INITIAL) {
+        /* the first frame of an event id (FAULT_RESET, CONFIG_REQUEST): the
+         * monitor acts on it (ig_native.h, firmware/app rx_first_used), so
+         * the replay does too, and the report says how many there were */
+        res->frames_event_first++;
     }
     const bool cia = rp->cfg->profile == IG_APP_PROFILE_CIA402;
     switch (m.kind) {

@@ -117,6 +117,8 @@ typedef struct {
     const char *file_name;
     uint64_t lines, records, skipped;
     uint64_t frames_native, frames_cia402, frames_unknown, frames_error;
+    uint64_t frames_event_first;     /* first frames of an event id (FAULT_RESET,
+                                      * CONFIG_REQUEST) used, as the monitor does */
     uint64_t n_cycles;
     ig_audit_log_cycle *cycles;      /* n_cycles entries */
     size_t cap_cycles;

@@ -48,6 +48,9 @@ static void write_md(FILE *f, const void *ctx)
     fprintf(f, "| frames | %llu native, %llu CiA 402, %llu unknown ids (ignored), %llu error frames |\n",
             (unsigned long long)res->frames_native, (unsigned long long)res->frames_cia402,
             (unsigned long long)res->frames_unknown, (unsigned long long)res->frames_error);
+    fprintf(f, "| E2E first frames | cyclic ids: synchronise only (not a finding); event ids (FAULT_RESET, "
+               "CONFIG_REQUEST): %llu first frames used, as the monitor does |\n",
+            (unsigned long long)res->frames_event_first);
     fprintf(f, "| robot | `%s` (%s) |\n", res->opts.robot->name,
             (res->opts.robot->source != NULL) ? res->opts.robot->source : "-");
     fprintf(f, "| profile | %s, cycle %u us, E2E max delta %u |\n",

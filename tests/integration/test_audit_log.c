@@ -425,6 +425,97 @@ static void test_failed_run_withdraws_earlier_verdict(void)
     IG_CHECK_EQ_INT(system("ls -a build/test_audit_log_stale | grep -q '\\.tmp\\.'"), 256);
 }
 
+
+/* a status frame like the one at line i (same counter), saying `state` with
+ * the stop output as given */
+static char *status_line(const ig_audit_candump_record *rec, uint8_t state, bool stop_output)
+{
+    ig_native_tx tx;
+    ig_native_tx_init(&tx);
+    ig_native_status s;
+    memset(&s, 0, sizeof s);
+    s.state = state;
+    s.stop_output = stop_output;
+    s.stop_category = stop_output ? (uint8_t)IG_MONITOR_STOP_CAT0 : (uint8_t)0u;
+    s.alpha = 0.0f;
+    s.limiting_point = -1;
+    s.limiting_region = -1;
+    s.fault_code = stop_output ? (uint8_t)IG_MONITOR_FAULT_OVERSPEED : (uint8_t)0u;
+    s.inputs_valid = true;
+    g_st = s;
+    set_counter(&tx, rec->frame.id, (uint8_t)(rec->frame.data[1] & 0xFu), enc_st);
+    ig_can_frame f;
+    if (ig_native_encode_status(&tx, &s, &f) != IG_OK) {
+        return NULL;
+    }
+    f.flags |= (uint8_t)(IG_CAN_FLAG_FD | IG_CAN_FLAG_BRS);
+    return format_line(rec->time_us, &f);
+}
+
+/* The monitor acts on the first FAULT_RESET frame of its id (docs/monitor.md,
+ * ig_native.h: an event frame is usable from its first frame); the audit
+ * must read the log the same way: a FAULT released by the only (first)
+ * FAULT_RESET of the log is no finding, and the audit counts it as a first
+ * event frame used; without the reset the release is a finding. */
+static void test_first_fault_reset_frame_is_used_as_by_the_monitor(void)
+{
+    static char *lines[MAX_LINES + 1u];
+    memcpy(lines, g_lines, g_n * sizeof lines[0]);
+    size_t n = g_n;
+    ig_audit_candump_record rec;
+    const uint64_t k_fault = 100u;
+    size_t i = find_line(IG_NATIVE_MSG_STATUS, k_fault, &rec);
+    IG_CHECK(i != SIZE_MAX);
+    if (i == SIZE_MAX) {
+        return;
+    }
+    lines[i] = status_line(&rec, (uint8_t)IG_MONITOR_FAULT, true);
+    IG_CHECK(lines[i] != NULL);
+    /* the release one cycle later: STATUS of k_fault + 1 is START_UP, stop output off */
+    ig_audit_candump_record rec2;
+    const size_t i2 = find_line(IG_NATIVE_MSG_STATUS, k_fault + 1u, &rec2);
+    IG_CHECK(i2 != SIZE_MAX);
+    if ((i2 == SIZE_MAX) || (lines[i] == NULL)) {
+        return;
+    }
+    lines[i2] = status_line(&rec2, (uint8_t)IG_MONITOR_START_UP, false);
+    static ig_audit_log_result res;
+    char err[256];
+    /* without a reset: the release is a finding (the test can fail) */
+    ig_status st = audit(lines, n, &res, err, sizeof err);
+    bool release_found = false;
+    for (size_t k = 0u; (st == IG_OK) && (k < res.n_kept); k++) {
+        if ((res.findings[k].cls == IG_AUDIT_FIND_STOP) && (strstr(res.findings[k].what, "released") != NULL)) {
+            release_found = true;
+        }
+    }
+    IG_CHECK(release_found);
+    IG_CHECK_EQ_U(res.frames_event_first, 0u);
+    ig_audit_log_free(&res);
+    /* the first (and only) FAULT_RESET frame of the log, right after the FAULT status */
+    ig_native_tx tx;
+    ig_native_tx_init(&tx);
+    ig_native_fault_reset fr = {0u};
+    ig_can_frame f;
+    IG_CHECK_EQ_INT(ig_native_encode_fault_reset(&tx, &fr, &f), IG_OK);
+    memmove(&lines[i + 2u], &lines[i + 1u], (n - i - 1u) * sizeof lines[0]);
+    lines[i + 1u] = format_line(rec.time_us, &f);
+    n++;
+    st = audit(lines, n, &res, err, sizeof err);
+    if (!IG_CHECK_EQ_INT(st, IG_OK)) {
+        return;
+    }
+    for (size_t k = 0u; k < res.n_kept; k++) {
+        const ig_audit_finding *x = &res.findings[k];
+        printf("  finding: cycle %llu %s: %s\n", (unsigned long long)x->cycle, ig_audit_finding_class_name(x->cls),
+               x->what);
+        IG_CHECK_MSG(x->cls != IG_AUDIT_FIND_STOP, "the first FAULT_RESET released the latch");
+        IG_CHECK_MSG(x->cls != IG_AUDIT_FIND_PROTECTION, "a first event frame is no protection finding");
+    }
+    IG_CHECK_EQ_U(res.frames_event_first, 1u);
+    ig_audit_log_free(&res);
+}
+
 int main(int argc, char **argv)
 {
     ig_test_init(argc, argv);
@@ -435,5 +526,6 @@ int main(int argc, char **argv)
     IG_RUN(test_nothing_to_check_is_inconclusive);
     IG_RUN(test_command_line_refuses_to_call_nothing_clean);
     IG_RUN(test_failed_run_withdraws_earlier_verdict);
+    IG_RUN(test_first_fault_reset_frame_is_used_as_by_the_monitor);
     return ig_test_finish();
 }
