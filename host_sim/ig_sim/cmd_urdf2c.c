@@ -27,8 +27,11 @@ static void usage(FILE *out)
             "  --tip LINK    the link that ends the chain (default: the end of the unique moving chain)\n"
             "  --point P     a monitored point (up to %u; replaces the defaults flange, wrist, elbow):\n"
             "                offset x,y,z in m in LINK's frame, contact radius in m (0, 10]\n"
-            "  --out FILE.c  write there (atomically) instead of stdout\n",
-            (unsigned)IG_MAX_POINTS);
+            "  --out FILE.c  write there (atomically) instead of stdout\n"
+            "The surface ig_surface_desc_NAME: a containing capsule per <collision> cylinder, sphere\n"
+            "or box; a link with none, or with a <mesh> (not read: noted on stderr), gets the default\n"
+            "along the skeleton. At most %u capsules per robot.\n",
+            (unsigned)IG_MAX_POINTS, (unsigned)IG_MAX_CAPSULES);
 }
 
 int ig_sim_cmd_urdf2c(int argc, char **argv)
@@ -108,6 +111,16 @@ int ig_sim_cmd_urdf2c(int argc, char **argv)
         ig_urdf_error_format(&err, line, sizeof line);
         fprintf(stderr, "ig-sim urdf2c: %s\n", line);
         return 2;
+    }
+    for (uint32_t k = 0u; (k < robot.n_mesh_links) && (k < IG_URDF_MAX_MESH_NOTES); k++) {
+        fprintf(stderr,
+                "ig-sim urdf2c: note: %s:%u: link '%s' has a <mesh> collision: not read (its bounding capsule "
+                "needs the mesh file); its moving link gets the default capsule along the skeleton (radius %g m)\n",
+                robot.file, (unsigned)robot.mesh_lines[k], robot.mesh_links[k], IG_SURFACE_DEFAULT_RADIUS_M);
+    }
+    if (robot.n_mesh_links > IG_URDF_MAX_MESH_NOTES) {
+        fprintf(stderr, "ig-sim urdf2c: note: %u more <mesh> collisions, each treated the same way\n",
+                (unsigned)(robot.n_mesh_links - IG_URDF_MAX_MESH_NOTES));
     }
     if (out_path != NULL) {
         char msg[512];

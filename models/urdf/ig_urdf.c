@@ -4,6 +4,7 @@
 #include "models/urdf/ig_urdf.h"
 
 #include "models/rbd/ig_rbd.h"
+#include "models/urdf/ig_urdf_collision.h"
 #include "models/urdf/ig_urdf_xml.h"
 
 #include <math.h>
@@ -76,9 +77,18 @@ typedef struct {
 
 /* ---- errors ------------------------------------------------------------ */
 
+/* A bounded copy (truncating; cap > 0). A loop, not snprintf: the source
+ * may lie in the same struct as dst (restrict). */
 static void set_str(char *dst, size_t cap, const char *src)
 {
-    (void)snprintf(dst, cap, "%s", (src != NULL) ? src : "");
+    size_t k = 0u;
+    if (src != NULL) {
+        while (((k + 1u) < cap) && (src[k] != '\0')) {
+            dst[k] = src[k];
+            k++;
+        }
+    }
+    dst[k] = '\0';
 }
 
 static ig_status verr(ctx *c, ig_status st, uint32_t el, const char *fmt, va_list ap)
@@ -659,11 +669,102 @@ static ig_status parse_inertial(ctx *c, uint32_t ie, body *out)
     return IG_OK;
 }
 
+/* ---- <collision> ---------------------------------------------------------- */
+
+typedef enum { C_CYLINDER, C_SPHERE, C_BOX, C_MESH } u_shape;
+
+typedef struct {
+    u_shape shape;
+    double size[3]; /* cylinder: radius, length; sphere: radius; box: x y z */
+    double xyz[3];
+    double rpy[3];
+    uint32_t el;    /* the <collision> */
+} u_collision;
+
+/* n sizes of attribute `name` of e: finite (parse_vector) and >= 0. */
+static ig_status attr_sizes(ctx *c, uint32_t e, const char *name, double *out, size_t n)
+{
+    ig_status st = attr_vector(c, e, name, out, n, true);
+    for (size_t k = 0u; (k < n) && (st == IG_OK); k++) {
+        if (!(out[k] >= 0.0)) {
+            st = uerr(c, IG_E_FORMAT, e, "attribute %s: a negative size (%g): sizes are >= 0", name, out[k]);
+        }
+    }
+    return st;
+}
+
+static ig_status parse_shape(ctx *c, uint32_t g, u_collision *out)
+{
+    static const char *const k_shapes[] = {"cylinder", "sphere", "box", "mesh", NULL};
+    static const char *const k_cyl[] = {"radius", "length", NULL};
+    static const char *const k_sph[] = {"radius", NULL};
+    static const char *const k_box[] = {"size", NULL};
+    static const char *const k_mesh[] = {"filename", "scale", NULL};
+    static const char *const k_none[] = {NULL};
+    uint32_t sh = NONE;
+    ig_status st = check_children(c, g, k_shapes, k_none);
+    for (uint32_t ch = elem(c, g)->first_child; (ch != NONE) && (st == IG_OK); ch = elem(c, ch)->next_sibling) {
+        if (sh != NONE) {
+            st = uerr(c, IG_E_FORMAT, ch, "a second shape in <geometry> (the first at line %u)",
+                      (unsigned)elem(c, sh)->line);
+        }
+        sh = ch;
+    }
+    if ((st == IG_OK) && (sh == NONE)) {
+        st = uerr(c, IG_E_FORMAT, g, "no shape in <geometry> (accepted: cylinder, sphere, box, mesh)");
+    }
+    if (st == IG_OK) {
+        st = check_children(c, sh, k_none, k_none);
+    }
+    if (st != IG_OK) {
+        return st;
+    }
+    if (name_is(c, sh, "cylinder")) {
+        out->shape = C_CYLINDER;
+        st = check_attrs(c, sh, k_cyl);
+        st = (st == IG_OK) ? attr_sizes(c, sh, "radius", &out->size[0], 1u) : st;
+        st = (st == IG_OK) ? attr_sizes(c, sh, "length", &out->size[1], 1u) : st;
+    } else if (name_is(c, sh, "sphere")) {
+        out->shape = C_SPHERE;
+        st = check_attrs(c, sh, k_sph);
+        st = (st == IG_OK) ? attr_sizes(c, sh, "radius", &out->size[0], 1u) : st;
+    } else if (name_is(c, sh, "box")) {
+        out->shape = C_BOX;
+        st = check_attrs(c, sh, k_box);
+        st = (st == IG_OK) ? attr_sizes(c, sh, "size", out->size, 3u) : st;
+    } else {
+        const char *fn = NULL;
+        double scale[3] = {1.0, 1.0, 1.0};
+        out->shape = C_MESH;
+        st = check_attrs(c, sh, k_mesh);
+        st = (st == IG_OK) ? required_attr(c, sh, "filename", &fn) : st;
+        st = (st == IG_OK) ? attr_vector(c, sh, "scale", scale, 3u, false) : st;
+    }
+    return st;
+}
+
+/* One <collision> element ce, validated. */
+static ig_status parse_collision(ctx *c, uint32_t ce, u_collision *out)
+{
+    static const char *const k_attrs[] = {"name", NULL};
+    static const char *const k_children[] = {"origin", "geometry", NULL};
+    static const char *const k_none[] = {NULL};
+    uint32_t g = NONE;
+    memset(out, 0, sizeof *out);
+    out->el = ce;
+    ig_status st = check_attrs(c, ce, k_attrs);
+    st = (st == IG_OK) ? check_children(c, ce, k_children, k_none) : st;
+    st = (st == IG_OK) ? parse_origin(c, ce, out->xyz, out->rpy) : st;
+    st = (st == IG_OK) ? single_child(c, ce, "geometry", true, &g) : st;
+    st = (st == IG_OK) ? check_attrs(c, g, k_none) : st;
+    return (st == IG_OK) ? parse_shape(c, g, out) : st;
+}
+
 static ig_status parse_link(ctx *c, uint32_t e, u_link *l)
 {
     static const char *const k_attrs[] = {"name", NULL};
-    static const char *const k_used[] = {"inertial", NULL};
-    static const char *const k_ignored[] = {"visual", "collision", NULL};
+    static const char *const k_used[] = {"inertial", "collision", NULL};
+    static const char *const k_ignored[] = {"visual", NULL};
     memset(l, 0, sizeof *l);
     l->el = e;
     l->parent_joint = NONE;
@@ -686,6 +787,13 @@ static ig_status parse_link(ctx *c, uint32_t e, u_link *l)
     if ((st == IG_OK) && (l->inertial_el != NONE)) {
         l->has_inertial = true;
         st = parse_inertial(c, l->inertial_el, &l->inertial);
+    }
+    /* every <collision> validated here, in document order (used in build) */
+    for (uint32_t ch = elem(c, e)->first_child; (ch != NONE) && (st == IG_OK); ch = elem(c, ch)->next_sibling) {
+        if (name_is(c, ch, "collision")) {
+            u_collision col;
+            st = parse_collision(c, ch, &col);
+        }
     }
     return st;
 }
@@ -1158,6 +1266,120 @@ static bool in_subtree(const ctx *c, uint32_t l, uint32_t tip)
     return false;
 }
 
+/* ---- the surface ---------------------------------------------------------- */
+
+static ig_status add_capsule(ctx *c, ig_urdf_robot *r, uint32_t el, const char *link, uint8_t group, const char *shape)
+{
+    if (r->n_capsules >= IG_MAX_CAPSULES) {
+        return uerr(c, IG_E_RANGE, el,
+                    "link '%s': capsule %u of the robot, but a surface holds at most %u (IG_MAX_CAPSULES, "
+                    "models/rbd/ig_surface.h): merge <collision> elements",
+                    link, (unsigned)r->n_capsules + 1u, (unsigned)IG_MAX_CAPSULES);
+    }
+    const uint8_t k = r->n_capsules;
+    r->capsules[k].link = group;
+    set_str(r->capsule_links[k], sizeof r->capsule_links[k], link);
+    r->capsule_shapes[k] = shape;
+    r->capsule_lines[k] = (el != NONE) ? elem(c, el)->line : 0u;
+    r->n_capsules++;
+    return IG_OK;
+}
+
+/* One collision of link l (group g) as a capsule in the moving link's frame. */
+static ig_status collision_capsule(ctx *c, ig_urdf_robot *r, const u_collision *col, uint32_t l, uint32_t k_in_link)
+{
+    static const char *const k_names[] = {"cylinder", "sphere", "box"};
+    const u_link *lk = &c->links[l];
+    ig_status st = add_capsule(c, r, col->el, lk->name, (uint8_t)lk->group, k_names[col->shape]);
+    if (st != IG_OK) {
+        return st;
+    }
+    ig_capsule_desc *cd = &r->capsules[r->n_capsules - 1u];
+    char *name = r->capsule_names[r->n_capsules - 1u];
+    if ((strlen(lk->name) + 12u) < IG_URDF_NAME_CAP) {
+        (void)snprintf(name, IG_URDF_NAME_CAP, "%s:%u", lk->name, (unsigned)k_in_link);
+    } else {
+        (void)snprintf(name, IG_URDF_NAME_CAP, "capsule%u", (unsigned)r->n_capsules);
+    }
+    const xform xc = xform_from(col->xyz, col->rpy);
+    const xform x = xform_mul(&lk->in_group, &xc);
+    if (col->shape == C_CYLINDER) {
+        ig_urdf_capsule_of_cylinder(col->size[0], col->size[1], x.r, x.p, cd->a_m, cd->b_m, &cd->radius_m);
+    } else if (col->shape == C_SPHERE) {
+        ig_urdf_capsule_of_sphere(col->size[0], x.r, x.p, cd->a_m, cd->b_m, &cd->radius_m);
+    } else {
+        ig_urdf_capsule_of_box(col->size, x.r, x.p, cd->a_m, cd->b_m, &cd->radius_m);
+    }
+    return IG_OK;
+}
+
+/* Every moving link's capsules (rules in the header); needs the groups
+ * (merge_rigid_group), the joints and the flange of r->desc. */
+static ig_status derive_surface(ctx *c, ig_urdf_robot *r)
+{
+    const ig_robot_desc *d = &r->desc;
+    ig_status st = IG_OK;
+    for (uint8_t g = 0u; (g < d->n_joints) && (st == IG_OK); g++) {
+        bool any = false;
+        bool mesh = false;
+        uint32_t moving_link = NONE; /* the moving joint's child link */
+        for (uint32_t l = 0u; (l < c->n_links) && (st == IG_OK); l++) {
+            if (c->links[l].group != (uint32_t)g) {
+                continue;
+            }
+            const uint32_t pj = c->links[l].parent_joint;
+            if ((pj != NONE) && is_moving(&c->joints[pj])) {
+                moving_link = l;
+            }
+            uint32_t k_in_link = 0u;
+            for (uint32_t ch = elem(c, c->links[l].el)->first_child; (ch != NONE) && (st == IG_OK);
+                 ch = elem(c, ch)->next_sibling) {
+                u_collision col;
+                if (!name_is(c, ch, "collision") || (parse_collision(c, ch, &col) != IG_OK)) {
+                    continue; /* validated in parse_link */
+                }
+                any = true;
+                if (col.shape == C_MESH) {
+                    mesh = true;
+                    if (r->n_mesh_links < IG_URDF_MAX_MESH_NOTES) {
+                        set_str(r->mesh_links[r->n_mesh_links], sizeof r->mesh_links[0], c->links[l].name);
+                        r->mesh_lines[r->n_mesh_links] = elem(c, ch)->line;
+                    }
+                    r->n_mesh_links++;
+                } else {
+                    st = collision_capsule(c, r, &col, l, k_in_link);
+                }
+                k_in_link++;
+            }
+        }
+        if ((st == IG_OK) && (!any || mesh)) {
+            /* the skeleton default: joint origin -> next joint origin (or flange) */
+            const uint32_t ml = (moving_link != NONE) ? moving_link : 0u;
+            st = add_capsule(c, r, c->links[ml].el, c->links[ml].name, g, "skeleton default");
+            if (st == IG_OK) {
+                ig_capsule_desc *cd = &r->capsules[r->n_capsules - 1u];
+                const double *next = ((g + 1u) < d->n_joints) ? d->joints[g + 1u].origin_xyz_m : d->flange_xyz_m;
+                set_str(r->capsule_names[r->n_capsules - 1u], IG_URDF_NAME_CAP, r->joint_names[g]);
+                r->capsule_lines[r->n_capsules - 1u] = 0u;
+                memcpy(cd->b_m, next, sizeof cd->b_m);
+                cd->radius_m = IG_SURFACE_DEFAULT_RADIUS_M;
+            }
+        }
+    }
+    for (uint8_t i = 0u; (i < r->n_capsules) && (st == IG_OK); i++) {
+        r->capsules[i].name = r->capsule_names[i];
+        for (uint8_t k = 0u; k < i; k++) {
+            if (strcmp(r->capsule_names[k], r->capsule_names[i]) == 0) {
+                st = uerr(c, IG_E_FORMAT, c->robot_el,
+                          "two surface capsules named '%s' (links '%s' and '%s'): rename a link or joint",
+                          r->capsule_names[i], r->capsule_links[k], r->capsule_links[i]);
+                break;
+            }
+        }
+    }
+    return st;
+}
+
 static ig_status build(ctx *c, uint32_t root, uint32_t tip, const ig_urdf_options *opt, ig_urdf_robot *r)
 {
     /* the path, root -> tip */
@@ -1286,6 +1508,10 @@ static ig_status build(ctx *c, uint32_t root, uint32_t tip, const ig_urdf_option
         rpy_from_rot(acc.r, d->flange_rpy_rad);
     } else {
         /* tip = the last moving link: zeros */
+    }
+    st = derive_surface(c, r);
+    if (st != IG_OK) {
+        return st;
     }
 
     /* monitored points */
@@ -1613,6 +1839,9 @@ ig_status ig_urdf_parse_mem(const char *text, size_t len, const char *file_label
         }
         for (uint8_t k = 0u; k < out->desc.n_points; k++) {
             out->desc.points[k].name = out->point_names[k];
+        }
+        for (uint8_t k = 0u; k < out->n_capsules; k++) {
+            out->capsules[k].name = out->capsule_names[k];
         }
     }
     free(tmp);

@@ -11,7 +11,10 @@
  *                                <parent link>, <child link>, <origin xyz rpy>,
  *                                <axis xyz> (default 1 0 0, as the URDF spec says),
  *                                <limit lower upper velocity effort>
- * Ignored, with everything inside them: <visual>, <collision>, <gazebo>,
+ *   <collision name>             (any number per link) <origin xyz rpy>, <geometry>
+ *                                with one of <cylinder radius length>,
+ *                                <sphere radius>, <box size>, <mesh filename scale>
+ * Ignored, with everything inside them: <visual>, <gazebo>,
  * <transmission>, <material> (top level), <ros2_control>, and in a joint
  * <dynamics>, <calibration>, <safety_controller>. Anything else is refused.
  *
@@ -63,7 +66,24 @@
  *     moving joint n-2 (0-based; joint 6 of a 7-axis arm, wrist 2 of a
  *     6-axis arm); for n >= 4 "elbow" at the origin of the child link of
  *     moving joint (n-1)/2 (joint 4 of a 7-axis arm, the UR elbow), each
- *     with radius IG_URDF_DEFAULT_RADIUS_M.
+ *     with radius IG_URDF_DEFAULT_RADIUS_M;
+ *   - the surface (models/rbd/ig_surface.h), per moving link in joint order,
+ *     from the <collision> elements of the link and of every link merged
+ *     into it (in document order; ig_urdf_collision.h): a cylinder -> the
+ *     capsule on its axis between its end-cap centres with its radius; a
+ *     sphere -> a zero-length capsule; a box -> the capsule along its
+ *     longest side with half the diagonal of the other two as radius; each
+ *     radius rounded up, so every capsule contains its shape. A <mesh> has
+ *     no geometry in the URDF (its bounding capsule would need the mesh
+ *     file): its moving link gets the skeleton default capsule, and the
+ *     link is listed in mesh_links (urdf2c prints a note). A moving link
+ *     with no <collision> at all gets the skeleton default: the segment
+ *     from its joint origin to the next joint origin (the last link: to the
+ *     flange), radius IG_SURFACE_DEFAULT_RADIUS_M. Capsule names: "LINK:K"
+ *     (K-th shape of URDF link LINK), a default one the joint's name.
+ *     Refused: more than IG_MAX_CAPSULES capsules (IG_E_RANGE, naming the
+ *     link and its <collision>), negative sizes (IG_E_FORMAT, the element's
+ *     line), a <geometry> without exactly one shape, duplicate names.
  * The result is validated with ig_rbd_model_init_d before it is returned.
  *
  * Bounds (any input, including hostile ones, is parsed in bounded time and
@@ -74,6 +94,7 @@
 
 #include "models/core/ig_status.h"
 #include "models/rbd/ig_robot.h"
+#include "models/rbd/ig_surface.h"
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -97,6 +118,8 @@
  * (m): an inertia beyond it is inconsistent with the link's mass (mass 0
  * with any non-zero inertia entry is refused as well). */
 #define IG_URDF_GYRATION_MAX_M 10.0
+/* Mesh-collision links remembered for the note (the count is exact). */
+#define IG_URDF_MAX_MESH_NOTES 16u
 
 /* Why a file was refused: formatted by ig_urdf_error_format as
  * "FILE:LINE: <ELEMENT>: MESSAGE" (line 0 when no line applies, e.g. an
@@ -145,6 +168,16 @@ typedef struct {
     uint32_t n_merged_links;    /* links merged into a moving link (fixed joints) */
     uint32_t n_fixed_on_path;   /* fixed joints composed into origins or the flange */
     uint32_t n_continuous;      /* continuous joints given IG_URDF_CONTINUOUS_LIMIT_RAD */
+    /* the surface (rules above); capsules[k].name points into capsule_names */
+    uint8_t n_capsules;                                   /* 1..IG_MAX_CAPSULES */
+    ig_capsule_desc capsules[IG_MAX_CAPSULES];
+    char capsule_names[IG_MAX_CAPSULES][IG_URDF_NAME_CAP];
+    char capsule_links[IG_MAX_CAPSULES][IG_URDF_NAME_CAP]; /* URDF link of the shape (default: the moving link) */
+    const char *capsule_shapes[IG_MAX_CAPSULES];           /* "cylinder", "sphere", "box" or "skeleton default" */
+    uint32_t capsule_lines[IG_MAX_CAPSULES];              /* line of the <collision>; 0 for a default */
+    uint32_t n_mesh_links;                                /* <mesh> collisions (each noted) */
+    char mesh_links[IG_URDF_MAX_MESH_NOTES][IG_URDF_NAME_CAP]; /* the first IG_URDF_MAX_MESH_NOTES of them */
+    uint32_t mesh_lines[IG_URDF_MAX_MESH_NOTES];
 } ig_urdf_robot;
 
 /* Parses NAME:LINK:x,y,z:radius (LINK may itself contain ':'; the offset

@@ -130,43 +130,57 @@ static void tb_inertial(text_buf *t, const ig_inertial *in)
     tb_printf(t, "}");
 }
 
-/* The arm's surface for the monitor (models/rbd/ig_surface.h): the
- * documented default along the skeleton - one capsule per moving link from
- * its joint origin to the next joint origin (the last link: to the flange),
- * radius IG_SURFACE_DEFAULT_RADIUS_M, joint accelerations
- * IG_SURFACE_DEFAULT_ACCEL_RAD_S2 - because the URDF's <collision>
- * geometry is not read (yet): replace the radii and ends by the arm's own
- * outline, and the accelerations by the drives' limits. */
+/* The arm's surface for the monitor (models/rbd/ig_surface.h): the capsules
+ * the importer derived (ig_urdf.h: from <collision>, the skeleton default
+ * where a link has none or a mesh), joint accelerations
+ * IG_SURFACE_DEFAULT_ACCEL_RAD_S2 (URDF carries no acceleration limits). */
 static void write_surface(text_buf *t, const ig_urdf_robot *r)
 {
     const ig_robot_desc *d = &r->desc;
     static const double k_zero3[3] = {0.0, 0.0, 0.0};
-    tb_printf(t, "\n/* The surface the monitor bounds (models/rbd/ig_surface.h): the default along\n"
-                 " * the skeleton (<collision> geometry is not read): one capsule per link from its\n"
-                 " * joint origin to the next joint origin (the last link: to the flange), radius\n"
-                 " * %g m, joint accelerations %g rad/s^2 - assumptions: replace them by the arm's\n"
-                 " * outline and its drives' limits. Give it to the monitor as\n"
-                 " * ig_monitor_config.surface = &ig_surface_desc_%s. */\n",
+    uint8_t n_default = 0u;
+    for (uint8_t k = 0u; k < r->n_capsules; k++) {
+        n_default = (uint8_t)(n_default + ((r->capsule_lines[k] == 0u) ? 1u : 0u));
+    }
+    tb_printf(t, "\n/* The surface the monitor bounds (models/rbd/ig_surface.h), %u capsule(s):\n"
+                 " * %u from the URDF's <collision> shapes, each a capsule containing its shape\n"
+                 " * (cylinder: its axis and radius; sphere: zero length; box: its longest side,\n"
+                 " * half the diagonal of the other two; radii rounded up), and %u skeleton\n"
+                 " * default(s) for links with no <collision> or a <mesh> (not read: it needs the\n"
+                 " * mesh file): joint origin to the next joint origin (the last link: to the\n"
+                 " * flange), radius %g m [U: a project default]. Joint accelerations %g rad/s^2\n"
+                 " * [U]: URDF has none; replace them by the drives' limits. Give it to the\n"
+                 " * monitor as ig_monitor_config.surface = &ig_surface_desc_%s. */\n",
+              (unsigned)r->n_capsules, (unsigned)(r->n_capsules - n_default), (unsigned)n_default,
               IG_SURFACE_DEFAULT_RADIUS_M, IG_SURFACE_DEFAULT_ACCEL_RAD_S2, r->name);
     tb_printf(t, "extern const ig_surface_desc ig_surface_desc_%s;\n\n", r->name);
     tb_printf(t, "const ig_surface_desc ig_surface_desc_%s = {\n    ", r->name);
     tb_cstr(t, d->name);
-    tb_printf(t, ",\n    \"default along the skeleton (ig-sim urdf2c): radius and accelerations assumed\",\n");
-    tb_printf(t, "    %uu,\n    {\n", (unsigned)d->n_joints);
+    if (n_default == r->n_capsules) {
+        tb_printf(t, ",\n    \"default along the skeleton (ig-sim urdf2c): radius and accelerations assumed\",\n");
+    } else {
+        tb_printf(t, ",\n    \"URDF <collision> shapes as containing capsules (ig-sim urdf2c), skeleton default "
+                     "elsewhere; accelerations assumed\",\n");
+    }
+    tb_printf(t, "    %uu,\n    {\n", (unsigned)r->n_capsules);
     for (uint8_t k = 0u; k < IG_MAX_CAPSULES; k++) {
-        if (k < d->n_joints) {
-            const double *next = ((k + 1u) < d->n_joints) ? d->joints[k + 1u].origin_xyz_m : d->flange_xyz_m;
+        if (k < r->n_capsules) {
+            const ig_capsule_desc *cd = &r->capsules[k];
             tb_printf(t, "        {");
-            tb_cstr(t, d->joints[k].name);
-            tb_printf(t, ", %uu, ", (unsigned)k);
-            tb_vec(t, k_zero3, 3u);
+            tb_cstr(t, r->capsule_names[k]);
+            tb_printf(t, ", %uu, ", (unsigned)cd->link);
+            tb_vec(t, cd->a_m, 3u);
             tb_printf(t, ", ");
-            tb_vec(t, next, 3u);
+            tb_vec(t, cd->b_m, 3u);
             tb_printf(t, ", ");
-            tb_num(t, IG_SURFACE_DEFAULT_RADIUS_M);
+            tb_num(t, cd->radius_m);
             tb_printf(t, "}, /* link '");
-            tb_comment_text(t, r->child_links[k]);
-            tb_printf(t, "' */\n");
+            tb_comment_text(t, r->capsule_links[k]);
+            if (r->capsule_lines[k] != 0u) {
+                tb_printf(t, "': <%s>, <collision> at line %u */\n", r->capsule_shapes[k], (unsigned)r->capsule_lines[k]);
+            } else {
+                tb_printf(t, "': skeleton default */\n");
+            }
         } else {
             tb_printf(t, "        {NULL, 0u, ");
             tb_vec(t, k_zero3, 3u);

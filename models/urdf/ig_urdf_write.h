@@ -4,10 +4,11 @@
  * -Wconversion ... -Werror) and in freestanding builds (it includes only
  * models/rbd/ig_robot.h and models/rbd/ig_surface.h). After the
  * description it writes `const ig_surface_desc ig_surface_desc_NAME`, the
- * arm's surface for the monitor: the documented default along the skeleton
- * (one capsule per link, IG_SURFACE_DEFAULT_RADIUS_M and
- * IG_SURFACE_DEFAULT_ACCEL_RAD_S2; the URDF's <collision> geometry is not
- * read yet). Host only.
+ * arm's surface for the monitor: the capsules derived from the URDF's
+ * <collision> shapes (ig_urdf.h), the documented default along the
+ * skeleton for links without (or with a <mesh>), joint accelerations
+ * IG_SURFACE_DEFAULT_ACCEL_RAD_S2. Each capsule notes its link and the line
+ * of its <collision>. Host only.
  *
  * The file opens with a citation comment naming the URDF file, the robot,
  * the chain and what the importer derived (merged links, composed fixed
