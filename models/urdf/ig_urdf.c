@@ -4,6 +4,7 @@
 #include "models/urdf/ig_urdf.h"
 
 #include "models/rbd/ig_rbd.h"
+#include "models/rbd/ig_rbd_reflect.h"
 #include "models/urdf/ig_urdf_collision.h"
 #include "models/urdf/ig_urdf_xml.h"
 
@@ -1310,6 +1311,12 @@ static ig_status collision_capsule(ctx *c, ig_urdf_robot *r, const u_collision *
     } else {
         ig_urdf_capsule_of_box(col->size, x.r, x.p, cd->a_m, cd->b_m, &cd->radius_m);
     }
+    if (cd->radius_m > IG_URDF_CAPSULE_RADIUS_MAX_M) {
+        return uerr(c, IG_E_RANGE, col->el,
+                    "link '%s': the capsule containing this <%s> has radius %.9g m, but the monitor accepts at most "
+                    "%g m: split the shape into several <collision> elements",
+                    lk->name, k_names[col->shape], cd->radius_m, IG_URDF_CAPSULE_RADIUS_MAX_M);
+    }
     return IG_OK;
 }
 
@@ -1377,6 +1384,34 @@ static ig_status derive_surface(ctx *c, ig_urdf_robot *r)
             }
         }
     }
+    return st;
+}
+
+/* The surface as the monitor will take it: the same validation
+ * (ig_rbd_surface_init), so a generated file never fails at start-up. */
+static ig_status check_surface(ctx *c, const ig_urdf_robot *r)
+{
+    ig_surface_desc *sd = calloc(1u, sizeof *sd);
+    ig_rbd_surface_d *sf = malloc(sizeof *sf);
+    ig_status st = IG_OK;
+    if ((sd == NULL) || (sf == NULL)) {
+        st = uerr(c, IG_E_IO, NONE, "out of memory");
+    } else {
+        sd->robot = r->desc.name;
+        sd->source = "ig-sim urdf2c";
+        sd->n_capsules = r->n_capsules;
+        memcpy(sd->capsules, r->capsules, sizeof sd->capsules);
+        for (uint8_t k = 0u; k < r->desc.n_joints; k++) {
+            sd->joint_accel_max_rad_s2[k] = IG_SURFACE_DEFAULT_ACCEL_RAD_S2;
+        }
+        const ig_status vs = ig_rbd_surface_init_d(sf, &r->desc, sd);
+        if (vs != IG_OK) {
+            st = uerr(c, IG_E_CONFIG, c->robot_el, "the derived surface is refused by ig_rbd_surface_init (status %d)",
+                      (int)vs);
+        }
+    }
+    free(sd);
+    free(sf);
     return st;
 }
 
@@ -1612,7 +1647,7 @@ static ig_status build(ctx *c, uint32_t root, uint32_t tip, const ig_urdf_option
                     "moving link without mass or inertia about its axis",
                     (int)st);
     }
-    return IG_OK;
+    return check_surface(c, r);
 }
 
 /* ---- entry points --------------------------------------------------------- */

@@ -82,8 +82,11 @@
  *     flange), radius IG_SURFACE_DEFAULT_RADIUS_M. Capsule names: "LINK:K"
  *     (K-th shape of URDF link LINK), a default one the joint's name.
  *     Refused: more than IG_MAX_CAPSULES capsules (IG_E_RANGE, naming the
- *     link and its <collision>), negative sizes (IG_E_FORMAT, the element's
- *     line), a <geometry> without exactly one shape, duplicate names.
+ *     link and its <collision>), a capsule radius beyond
+ *     IG_URDF_CAPSULE_RADIUS_MAX_M (IG_E_RANGE: the monitor's limit),
+ *     negative sizes (IG_E_FORMAT, the element's line), a <geometry>
+ *     without exactly one shape, duplicate names; the surface passes
+ *     ig_rbd_surface_init as the monitor will apply it.
  * The result is validated with ig_rbd_model_init_d before it is returned.
  *
  * Bounds (any input, including hostile ones, is parsed in bounded time and

@@ -7,7 +7,7 @@
 /* The containing radius r, rounded to the larger side (header). */
 static double radius_up(double r)
 {
-    return nextafter(r + IG_URDF_CAPSULE_MARGIN_M, INFINITY);
+    return nextafter(r + IG_URDF_CAPSULE_MARGIN_M, (double)INFINITY);
 }
 
 /* The segment from -half*e_k to +half*e_k of the collision frame, placed

@@ -21,6 +21,10 @@
 /* (m) A project choice: 1 nm, far above the double rounding of the end
  * points of a capsule of an arm (coordinates below 100 m: < 1e-13 m). */
 #define IG_URDF_CAPSULE_MARGIN_M 1.0e-9
+/* (m) The largest capsule radius the monitor accepts (ig_rbd_surface_init,
+ * models/rbd/ig_rbd_reflect_tmpl.h): a shape needing more is refused at
+ * import, not at the monitor's start. */
+#define IG_URDF_CAPSULE_RADIUS_MAX_M 1.0
 
 /* A cylinder of the given radius and length (along z): the segment joining
  * its end-cap centres, the cylinder's radius. */

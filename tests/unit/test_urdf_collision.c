@@ -371,6 +371,12 @@ static void test_bad_sizes_and_geometry(void)
                    "missing <geometry>");
     expect_refusal(HEAD "<collision><geometry><mesh/></geometry></collision>\n" TAIL, IG_E_FORMAT, "<mesh", "mesh",
                    "missing attribute 'filename'");
+    /* the monitor accepts capsule radii up to 1 m (ig_rbd_surface_init): a
+     * box whose containing capsule is wider is refused here, not at start-up */
+    expect_refusal(HEAD "<collision><geometry><box size=\"3 1.5 1.5\"/></geometry></collision>\n" TAIL, IG_E_RANGE,
+                   "<collision><geometry><box", "collision", "radius");
+    expect_refusal(HEAD "<collision><geometry><sphere radius=\"1.2\"/></geometry></collision>\n" TAIL, IG_E_RANGE,
+                   "<collision><geometry><sphere", "collision", "at most 1 m");
     expect_refusal(HEAD "<collision><origin xyz=\"0 0\"/><geometry><sphere radius=\"1\"/></geometry></collision>\n" TAIL,
                    IG_E_FORMAT, "<origin", "origin", "expected 3");
 }
