@@ -39,6 +39,14 @@ fi
 IG=$ROOT/build/impactguard
 PEER=$ROOT/build/hil/ig_vcan_peer
 T=$(mktemp -d "${TMPDIR:-/tmp}/ig_vcan.XXXXXX")
+# These checks are about the SocketCAN HAL (filters, log, FD, error frames,
+# signals), not about timing. An emulated guest (qemu TCG, UML) on a shared
+# host stalls the monitor's timer by up to ~0.35 s (seen at host load 7),
+# which the monitor rightly latches as cycle_break (stale_cycles periods
+# late, docs/monitor.md) before the HAL event under test. So the runs here
+# tolerate 50 periods (0.5 s at 100 Hz); real-time behaviour, including the
+# cycle_break latch itself, is tested by hil_vcan.sh's real-time part.
+HAL_TOL='stale_cycles = 50\n'
 trap 'rm -rf "$T"' EXIT
 pass=0
 fail=0
@@ -117,7 +125,7 @@ check "filters: only the monitor's ids reach it" $((rc != 0 || n_foreign != 0 ||
 candump -L -r 4194304 -T 3000 vcan0 >"$T/n.cd" 2>/dev/null &
 cdp=$!
 sleep 1 # candump must be listening before the first frame (UML starts processes slowly)
-printf 'stop_output = file:%s\n' "$T/stop_value" >"$T/n.conf"
+printf "${HAL_TOL}stop_output = file:%s\n" "$T/stop_value" >"$T/n.conf"
 "$IG" --can vcan0 --robot test_2link --rate 100 --config "$T/n.conf" --log "$T/n.log" >"$T/n.out" 2>&1 &
 igp=$!
 sleep 0.3
@@ -190,7 +198,7 @@ check "SIGTERM: exit 0, stop output asserted (file '$stopv', status bit $stopbit
 check "stop output file holds 1 (asserted) after the stop" $? ""
 
 # ---- CAN FD ---------------------------------------------------------------------
-printf 'bus.fd = yes\nbus.data_bitrate = 5000000\n' >"$T/fd.conf"
+printf "${HAL_TOL}bus.fd = yes\nbus.data_bitrate = 5000000\n" >"$T/fd.conf"
 candump -L -r 4194304 -T 3000 vcan0 >"$T/fd.cd" 2>/dev/null &
 cdp=$!
 sleep 1
@@ -211,7 +219,8 @@ check "FD: packed frames in (11F, $n_fd_in) and out (10F with BRS, 20 bytes, $n_
     "candump saw $n_fd_cd 10F frames" "$peer" "$(tail -2 "$T/fd.out")"
 
 # ---- error frames: bus-off -------------------------------------------------
-"$IG" --can vcan0 --robot test_2link --rate 100 --log "$T/e.log" >"$T/e.out" 2>&1 &
+printf "$HAL_TOL" >"$T/e.conf"
+"$IG" --can vcan0 --robot test_2link --rate 100 --config "$T/e.conf" --log "$T/e.log" >"$T/e.out" 2>&1 &
 igp=$!
 sleep 0.3
 "$PEER" --can vcan0 --joints 2 --rate 100 --seconds 3 --request 0.2 >"$T/e.peer" 2>&1 &

@@ -230,6 +230,13 @@ int main(int argc, char **argv)
     if ((config_path != NULL) && (ig_config_load_file(config_path, &g_settings, err, sizeof err) != IG_OK)) {
         return fail2(err);
     }
+    /* the cycle-break bound follows the configured stale_cycles (docs/monitor.md:
+     * a monitor later than that acts on inputs it would itself reject as stale);
+     * ig_app_config_default derived it from the default before the file was read */
+    {
+        const uint64_t late_us = (uint64_t)g_settings.app.monitor.stale_cycles * (uint64_t)g_settings.app.cycle_us;
+        g_settings.app.cycle_late_max_us = (late_us > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)late_us;
+    }
     /* the command line's cycle-start id against every configured id */
     if (ig_config_check_ids(&g_settings, tick_sync ? (int32_t)sync_id : -1, "--sync-id", err, sizeof err) != IG_OK) {
         return fail2(err);
