@@ -387,9 +387,11 @@ static void supervise_run(ig_monitor_state *s, uint8_t *n_tr, bool cmd_second_se
     }
 }
 
-/* The envelope's start speeds, in the cycle the category-1 stop began. */
+/* The envelope's start speeds, in the cycle the category-1 stop began:
+ * joints, named points and the surface's capsules (ev, evc: this cycle's
+ * evaluations, ig_monitor_limit.c; nothing is recomputed here). */
 static void begin_envelope(ig_monitor_state *s, const float dq[IG_MAX_JOINTS], const ig_monitor_point_eval *ev,
-                           float alpha)
+                           const ig_monitor_point_eval *evc, float alpha)
 {
     const ig_monitor_config *cfg = &s->cfg;
     for (uint32_t j = 0u; j < (uint32_t)IG_MAX_JOINTS; j++) {
@@ -401,11 +403,20 @@ static void begin_envelope(ig_monitor_state *s, const float dq[IG_MAX_JOINTS], c
             s->env_v0_point[p] = ig_mon_max(ev[p].speed_meas_m_s, alpha * ev[p].speed_cmd_m_s);
         }
     }
+    for (uint32_t c = 0u; c < (uint32_t)IG_MAX_CAPSULES; c++) {
+        s->env_v0_capsule[c] = 0.0f;
+        if (c < (uint32_t)s->surface.n_capsules) {
+            s->env_v0_capsule[c] = ig_mon_max(evc[c].speed_meas_m_s, alpha * evc[c].speed_cmd_m_s);
+        }
+    }
 }
 
-/* SS1-r: every joint and monitored point under the envelope of stop cycle
- * s->stop_cycles (ig_monitor.h, IG_MONITOR_STOP_ENVELOPE_TOL_REL). */
-static bool within_envelope(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS], const ig_monitor_point_eval *ev)
+/* SS1-r: every joint, monitored point and monitored capsule under the
+ * envelope of stop cycle s->stop_cycles (ig_monitor.h,
+ * IG_MONITOR_STOP_ENVELOPE_TOL_REL). Fixed cost: one comparison per joint,
+ * point and capsule, on speeds the limit step already computed. */
+static bool within_envelope(const ig_monitor_state *s, const float dq[IG_MAX_JOINTS], const ig_monitor_point_eval *ev,
+                            const ig_monitor_point_eval *evc)
 {
     const ig_monitor_config *cfg = &s->cfg;
     /* lag: the command's transport and the drive's reaction, rounded up */
@@ -429,6 +440,15 @@ static bool within_envelope(const ig_monitor_state *s, const float dq[IG_MAX_JOI
         if ((((cfg->point_mask >> p) & 1u) != 0u) &&
             (ev[p].speed_meas_m_s > ((s->env_v0_point[p] * frac) + cfg->overspeed_tol_m_s))) {
             ok = false;
+        }
+    }
+    /* the surface: a capsule between named points (a forearm, a hand) may
+     * speed up while every named point and joint stays inside its own */
+    for (uint32_t c = 0u; c < (uint32_t)s->surface.n_capsules; c++) {
+        if (((((uint32_t)cfg->capsule_mask) >> c) & 1u) != 0u) {
+            if (evc[c].speed_meas_m_s > ((s->env_v0_capsule[c] * frac) + cfg->overspeed_tol_m_s)) {
+                ok = false;
+            }
         }
     }
     return ok;
@@ -736,7 +756,7 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
         /* SAFE_STOP: handled below */
     }
     if ((s->state == IG_MONITOR_SAFE_STOP) && !was_stopping) {
-        begin_envelope(s, v.dq, ev, alpha);
+        begin_envelope(s, v.dq, ev, evc, alpha);
     }
 
     /* the applied command */
@@ -751,7 +771,7 @@ void ig_monitor_step(ig_monitor_state *s, const ig_monitor_inputs *in, ig_monito
     if ((s->state == IG_MONITOR_SAFE_STOP) && was_stopping) {
         s->stop_cycles++;
         bool out_zero = joints_at_standstill(s, out->dq_out_rad_s);
-        if (v.all_meas_ok && !within_envelope(s, v.dq, ev)) {
+        if (v.all_meas_ok && !within_envelope(s, v.dq, ev, evc)) {
             /* SS1-r: the drives are not following the stop */
             s->counters.envelope_violations++;
             enter_fault_cat0(s, IG_MONITOR_FAULT_STOP_ENVELOPE, &n_tr);

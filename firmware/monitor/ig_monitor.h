@@ -174,13 +174,14 @@ typedef enum {
 } ig_monitor_startup_reason;
 
 /* Deceleration envelope of a category-1 stop (SS1-r, IEC 61800-5-2 4.2.2.3):
- * in stop cycle k every monitored joint speed |dq_j| and point speed |v_p|
+ * in stop cycle k every monitored joint speed |dq_j|, point speed |v_p| and
+ * capsule speed bound (the surface's, ig_monitor_capsule_out.speed_meas_m_s)
  * must stay at or below
  *   v0 * clamp(1 - (k - L) / stop_ramp_cycles, 0, 1) * (1 + TOL_REL) + tol_abs
  * with v0 the larger of the measured and the commanded speed when the stop
  * began, L = ceil(latency_s / cycle_s) + 1 cycles (the command's transport
  * and the drive's reaction), tol_abs = standstill_rad_s (joints) or
- * overspeed_tol_m_s (points). TOL_REL covers the drive's tracking error on a
+ * overspeed_tol_m_s (points, capsules). TOL_REL covers the drive's tracking error on a
  * linear ramp (a few per cent of the speed); beyond it the drives are not
  * following the stop: stop output at once (IG_MONITOR_FAULT_STOP_ENVELOPE). */
 #define IG_MONITOR_STOP_ENVELOPE_TOL_REL 0.05f
@@ -426,6 +427,7 @@ typedef struct {
     float overspeed_v_start;           /* fastest monitored point speed when the overspeed run began */
     float env_v0_joint[IG_MAX_JOINTS]; /* envelope start speeds of the current category-1 stop */
     float env_v0_point[IG_MAX_POINTS];
+    float env_v0_capsule[IG_MAX_CAPSULES];
     uint32_t meas_fault_run;           /* consecutive cycles with rejected measured data */
     ig_monitor_fault meas_fault_kind;  /* first measured-data kind in the current run */
     uint32_t valid_run;                /* consecutive fully valid cycles (start-up) */

@@ -10,6 +10,7 @@
 #include "tests/harness/ig_test.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static ig_monitor_config g_cfg;
@@ -531,6 +532,120 @@ static void test_stop_envelope_violation_asserts_stop_output(void)
     IG_CHECK_EQ_INT(last_transition()->fault, IG_MONITOR_FAULT_STOP_ENVELOPE);
 }
 
+/* One category-1 stop of panda: joint 2 turns when the stop
+ * begins (1.5 rad/s requested, clamped), and the drives follow the clamp and
+ * the monitor's stop ramp; with `creep`, joint 4 (at rest when the stop
+ * began) turns at 0.09 rad/s from stop cycle 10 on. The joint envelope's
+ * absolute tolerance is widened to standstill_rad_s = 0.1 (the
+ * configuration permits up to 0.5), so joint 4 stays inside its own
+ * envelope; the only named point is the elbow (link 4's origin, on
+ * joint 4's axis: joint 4 does not move it), so it stays inside its
+ * envelope too: only the forearm and hand capsules see joint 4. Returns the
+ * fault at the end; *max_growth the largest ratio of a capsule's measured
+ * speed to its speed when the stop began, *elbow_growth the same for the
+ * elbow point. */
+static ig_monitor_fault stop_with_joint4_creeping(bool creep, float *max_growth, float *elbow_growth)
+{
+    base_config();
+    g_cfg.region_guarded[IG_REGION_NASAL] = false; /* let the command through unclamped */
+    g_cfg.region_guarded[IG_REGION_LARYNX] = false;
+    g_cfg.region_guarded[IG_REGION_CHEST] = false;
+    g_cfg.region_guarded[IG_REGION_FRONTAL] = true;
+    g_cfg.force_limit_N[IG_REGION_FRONTAL] = 1.0e5f;
+    uint32_t elbow = 0u;
+    for (uint32_t p = 0u; p < (uint32_t)g_robot->n_points; p++) {
+        if (strcmp(g_robot->points[p].name, "elbow") == 0) {
+            elbow = p;
+        }
+    }
+    IG_CHECK_EQ_U(g_robot->points[elbow].link, 3u);
+    g_cfg.point_mask = (uint8_t)(1u << elbow);
+    g_cfg.standstill_rad_s = 0.1f;
+    to_run();
+    IG_CHECK_GE((int)g_out.n_capsules, 2);
+    float cmd[IG_MAX_JOINTS] = {0};
+    cmd[1] = 1.5f;
+    for (int i = 0; i < 20; i++) {
+        float follow[IG_MAX_JOINTS];
+        memcpy(follow, g_out.dq_out_rad_s, sizeof follow); /* the drives follow the clamp */
+        cycle_with(follow, cmd);
+    }
+    IG_CHECK_EQ_INT(g_out.state, IG_MONITOR_RUN);
+    float v0_caps[IG_MAX_CAPSULES] = {0};
+    float v0_elbow = 0.0f;
+    *max_growth = 0.0f;
+    *elbow_growth = 0.0f;
+    int k = -1; /* stop cycles so far */
+    float dq_next[IG_MAX_JOINTS] = {0};
+    for (int j = 0; j < (int)g_robot->n_joints; j++) {
+        dq_next[j] = g_dq[j];
+    }
+    for (int n = 0; (n < 1000) && (g_out.state != IG_MONITOR_FAULT); n++) {
+        /* the command goes stale: category-1 stop */
+        for (int j = 0; j < (int)g_robot->n_joints; j++) {
+            g_q[j] += 0.5f * (g_dq[j] + dq_next[j]) * g_cfg.cycle_s;
+            g_dq[j] = dq_next[j];
+            g_in.q_rad[j] = g_q[j];
+            g_in.dq_rad_s[j] = g_dq[j];
+            g_in.meas_age_cycles[j] = 0u;
+            g_in.cmd_age_cycles[j] = IG_MONITOR_AGE_NEVER;
+        }
+        ig_monitor_step(&g_s, &g_in, &g_out);
+        if ((g_out.state == IG_MONITOR_SAFE_STOP) && (k < 0)) {
+            k = 0;
+            IG_CHECK(!g_out.stop_output);
+            for (uint32_t c = 0u; c < (uint32_t)g_out.n_capsules; c++) {
+                v0_caps[c] = g_out.capsule[c].speed_meas_m_s;
+            }
+            v0_elbow = g_out.point[elbow].speed_meas_m_s;
+        } else if (k >= 0) {
+            k++;
+        }
+        if (k >= 0) {
+            for (uint32_t c = 0u; c < (uint32_t)g_out.n_capsules; c++) {
+                if (v0_caps[c] > 0.01f) {
+                    *max_growth = fmaxf(*max_growth, g_out.capsule[c].speed_meas_m_s / v0_caps[c]);
+                }
+            }
+            *elbow_growth = fmaxf(*elbow_growth, g_out.point[elbow].speed_meas_m_s / v0_elbow);
+        }
+        /* the drives follow the monitor's ramp (one cycle later) */
+        for (int j = 0; j < (int)g_robot->n_joints; j++) {
+            dq_next[j] = g_out.dq_out_rad_s[j];
+        }
+        if (creep && (k >= 10)) {
+            dq_next[3] = -0.09f; /* the sense that adds to joint 2 at the forearm */
+        }
+    }
+    IG_CHECK_GE(k, 0);
+    return g_out.fault;
+}
+
+/* SS1-r covers the surface: a capsule that is not at a named point and
+ * speeds up during a category-1 stop (every joint inside its envelope, the
+ * only named point too) asserts the stop output at once; without joint 4
+ * creeping the same stop ends normally. */
+static void test_stop_envelope_covers_the_capsules(void)
+{
+    float growth = 0.0f;
+    float elbow_growth = 0.0f;
+    const ig_monitor_fault f_follow = stop_with_joint4_creeping(false, &growth, &elbow_growth);
+    IG_CHECK(f_follow != IG_MONITOR_FAULT_STOP_ENVELOPE);
+    IG_CHECK_EQ_U(g_out.counters.envelope_violations, 0u);
+    IG_CHECK(!g_out.stop_by_timeout);
+    const ig_monitor_fault f_rev = stop_with_joint4_creeping(true, &growth, &elbow_growth);
+    printf("  joint 4 creeping: fastest capsule up to x%.2f of its start speed, elbow point x%.2f\n", (double)growth,
+           (double)elbow_growth);
+    IG_CHECK_GT((double)growth, 1.0 + (double)IG_MONITOR_STOP_ENVELOPE_TOL_REL);
+    IG_CHECK_LE((double)elbow_growth, 1.0 + (double)IG_MONITOR_STOP_ENVELOPE_TOL_REL);
+    IG_CHECK_EQ_INT(f_rev, IG_MONITOR_FAULT_STOP_ENVELOPE);
+    IG_CHECK_EQ_INT(g_out.stop_category, IG_MONITOR_STOP_CAT0);
+    IG_CHECK(g_out.stop_output);
+    IG_CHECK(!g_out.stop_by_timeout);
+    IG_CHECK_EQ_U(g_out.counters.envelope_violations, 1u);
+    IG_CHECK_EQ_INT(last_transition()->from, IG_MONITOR_SAFE_STOP);
+}
+
 /* The overspeed threshold itself: with an allowance above every allowed
  * speed the clamp's target is 0, so the threshold is overspeed_tol_m_s.
  * The map basis: its allowed speeds never exceed its speed grid (3 m/s)
@@ -1016,6 +1131,7 @@ int main(int argc, char **argv)
     IG_RUN(test_overspeed_tolerance_boundary);
     IG_RUN(test_overspeed_falling_speed_is_a_monitored_stop);
     IG_RUN(test_stop_envelope_violation_asserts_stop_output);
+    IG_RUN(test_stop_envelope_covers_the_capsules);
     IG_RUN(test_meas_fault_during_safe_stop_is_category_0);
     IG_RUN(test_cycle_break_latches_until_reset);
     IG_RUN(test_second_senders_and_foreign_frames_stop);
