@@ -151,7 +151,8 @@ if [ "$WITH_VCAN_ENV" != uml ]; then
         run "$kind:$joint@4" run:2:0 run:4:0.3
         [ "$(j 'r["stop_s"] is not None and r["fault"] == "'"$want"'"')" = True ]
         check "drive $joint $kind: stop output, fault $want" $? "$(j 'r["stop_s"], r["fault"], r["state_first_run_s"]'); $(mon_line)"
-        react=$(j 'round((r["stop_s"] - r["'$key'"]["'$node'"]) * 1000, 1)')
+        # a reaction only when this fault (not a stall's cycle_break) stopped the arm
+        react=$(j 'round((r["stop_s"] - r["'$key'"]["'$node'"]) * 1000, 1) if r["fault"] == "'"$want"'" else ""')
         bound=$(awk -v e=$extra -v p=$PMS 'BEGIN{print e + 10 * p}')
         awk -v a="$react" -v b="$bound" 'BEGIN{exit !(a != "" && a + 0 > 0 && a + 0 <= b)}'
         check "drive $joint $kind: stop output within $bound ms (measured ${react:-?} ms)" $?
