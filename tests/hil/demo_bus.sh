@@ -12,7 +12,10 @@ printf 'bus.fd = true\nbus.data_bitrate = 5000000\n' >"$out/fd.cfg"
 # SCHED_BATCH for this shell and its children: fewer context switches (docs/simulator.md)
 command -v chrt >/dev/null && chrt -b -p 0 $$ >/dev/null 2>&1
 if [ "$pace" = sync ]; then tick=sync; else tick=timer; fi
+# the demo is a fresh start of a bench: its own restart marker, none left over
+rm -f "$out/monitor.marker"
 build/impactguard --can vcan0 --robot panda --rate 1000 --config "$out/fd.cfg" --tick "$tick" \
+    --run-marker "$out/monitor.marker" \
     --quiet >"$out/monitor.out" 2>&1 &
 mon=$!
 sleep 0.3

@@ -124,7 +124,11 @@ run_pair() {
     shift 4
     nice -n -5 candump -r 33554432 -L "$spec" >"$W/$name.log" 2>/dev/null &
     local cd=$!
-    "$MON_BIN" --can vcan0 --robot panda --rate "$RATE" --config "$W/fd.cfg" "${MON_TICK[@]}" ${MON_EXTRA:-} \
+    # each run its own restart marker (the default, /run/impactguard/vcan0.run,
+    # would latch the next run after a killed or stalled one)
+    rm -f "$W/$name.marker"
+    "$MON_BIN" --can vcan0 --robot panda --rate "$RATE" --config "$W/fd.cfg" --run-marker "$W/$name.marker" \
+        "${MON_TICK[@]}" ${MON_EXTRA:-} \
         >"$W/$name.mon" 2>&1 &
     local mon=$!
     sleep 0.3

@@ -193,7 +193,7 @@ run() {
         ${fault:+--drive-fault "$fault"} >"$T/plant.out" 2>&1 &
     local pp=$!
     build/impactguard --profile cia402 --can-controller vcan0 --can-drives vcan1 --robot $ROBOT --rate $RATE \
-        --config "$T/gw.conf" --quiet >"$T/mon.out" 2>&1 &
+        --config "$T/gw.conf" --run-marker "$T/mon.marker" --quiet >"$T/mon.out" 2>&1 &
     local mp=$!
     sleep 1
     timeout 240 /usr/bin/python3 tests/hil/cia402_master.py vcan0 vcan1 6 $((1000 / RATE)) "$@" >"$T/res.json" 2>"$T/master.err"

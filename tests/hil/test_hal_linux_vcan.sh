@@ -36,7 +36,6 @@ if [ -z "${WITH_VCAN_ENV:-}" ]; then
     exit "$rc"
 fi
 
-IG=$ROOT/build/impactguard
 PEER=$ROOT/build/hil/ig_vcan_peer
 T=$(mktemp -d "${TMPDIR:-/tmp}/ig_vcan.XXXXXX")
 # These checks are about the SocketCAN HAL (filters, log, FD, error frames,
@@ -48,6 +47,12 @@ T=$(mktemp -d "${TMPDIR:-/tmp}/ig_vcan.XXXXXX")
 # cycle_break latch itself, is tested by hil_vcan.sh's real-time part.
 HAL_TOL='stale_cycles = 50\n'
 trap 'rm -rf "$T"' EXIT
+# every run here with a fresh restart marker of its own (the default,
+# /run/impactguard/IFACE.run, is the product's; a killed run must not latch
+# the next case): the wrapper execs, so $! is the monitor's pid
+IG=$T/impactguard
+printf '#!/bin/sh\nrm -f "%s/run.marker"\nexec "%s" --run-marker "%s/run.marker" "$@"\n' "$T" "$ROOT/build/impactguard" "$T" >"$IG"
+chmod +x "$IG"
 pass=0
 fail=0
 ok() {

@@ -57,7 +57,9 @@ run_case() {
     /usr/bin/python3 tests/hil/second_sender.py vcan0 "$id" "$every" "$W/$name.ready" 50 "$cyc" >"$W/$name.py" 2>&1 &
     local py=$!
     for _ in $(seq 1 1200); do [ -f "$W/$name.ready" ] && break; kill -0 $py 2>/dev/null || break; sleep 0.1; done
+    # its own restart marker: the monitor may end by SIGKILL below
     build/impactguard --can vcan0 --robot panda --rate "$rate" --config "$W/$bus.cfg" --log "$W/$name.log" \
+        --run-marker "$W/$name.marker" \
         "${MON_TICK[@]}" >"$W/$name.mon" 2>&1 &
     local mon=$!
     sleep 0.3

@@ -13,10 +13,16 @@
  * (firmware/targets/linux/ig_tick_sync.h, docs/simulator.md). The SYNC is
  * passed on to the monitor (0 or 1 byte; --log shows it) and the cycle-break
  * bound becomes IG_TICK_SYNC_LATE_MAX_US.
- * --run-marker FILE: FILE exists while the monitor runs and is removed after
- * a clean safe stop (exit 0); found at start-up, the previous run ended
- * otherwise (crash, kill, power loss of the host), and the monitor starts
- * latched in FAULT (restart) until a reset at standstill.
+ * Restart latch (always on): a run marker exists while the monitor runs and
+ * is removed only after a clean exit that ended in the safe state (exit 0,
+ * safe stop complete); found at start-up, the previous run ended otherwise
+ * (crash, SIGKILL, runtime failure), and the monitor starts latched in
+ * FAULT (restart) until a reset at standstill. Default marker:
+ * IG_RUN_MARKER_DIR/IFACE.run (/run is a tmpfs, emptied at boot, so a power
+ * cycle of the host is a fresh start; one marker per CAN interface, so two
+ * instances on two buses do not collide). --run-marker FILE chooses the file
+ * (test benches give each run its own). A marker that cannot be written
+ * refuses the start (exit 2): without it a restart would go unnoticed.
  *
  * Exit status: 0 after a safe stop (signal or --cycles), 1 on a runtime
  * failure (the stop output is asserted first), 2 for bad arguments, an
@@ -27,6 +33,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "firmware/app/ig_app.h"
@@ -37,6 +44,10 @@
 #include "hal/linux/ig_hal_linux.h"
 #include "host_sim/common/ig_cli_args.h"
 #include "models/rbd/ig_robot.h"
+
+/* tmpfs (emptied at boot): a marker here survives a crash or kill of the
+ * process but not a power cycle of the host */
+#define IG_RUN_MARKER_DIR "/run/impactguard"
 
 static volatile sig_atomic_t g_stop_signal = 0;
 
@@ -62,8 +73,9 @@ static void usage(FILE *fp)
                 "  --tick timer|sync     cycle per timer tick (default) or per received SYNC\n"
                 "  --tick-timeout-ms N   --tick sync: timer fallback after N ms without SYNC, 1..60000\n"
                 "  --sync-id HEX         --tick sync: the cycle-start id, 0..7FF (default 080)\n"
-                "  --run-marker FILE     exists while running, removed after a clean stop; found at start:\n"
-                "                        FAULT (restart) until a reset at standstill\n"
+                "  --run-marker FILE     restart latch: exists while running, removed after a clean safe stop;\n"
+                "                        found at start: FAULT (restart) until a reset at standstill\n"
+                "                        (default " IG_RUN_MARKER_DIR "/IFACE.run)\n"
                 "  --can-controller IF1  CiA 402 gateway: the motion controller's segment (its SYNC paces the\n"
                 "                        cycle; the stop output and --log are on this side)\n"
                 "  --can-drives IF2      CiA 402 gateway: the drives' segment (docs/protocol.md, gateway)\n"
@@ -81,6 +93,32 @@ static int fail2(const char *msg)
 static bool parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
 {
     return ig_args_u32(s, lo, hi, out);
+}
+
+/* IG_RUN_MARKER_DIR/IFACE.run into out (the directory created if missing);
+ * false if it does not fit or the directory cannot be made. An interface
+ * name has no '/' (the kernel refuses it); anything but [A-Za-z0-9_.-]
+ * becomes '_' so the name stays one file in the directory. */
+static bool default_run_marker(const char *iface, char *out, size_t out_len)
+{
+    if ((mkdir(IG_RUN_MARKER_DIR, 0755) != 0) && (errno != EEXIST)) {
+        return false;
+    }
+    const size_t dir_len = strlen(IG_RUN_MARKER_DIR);
+    const size_t if_len = strlen(iface);
+    if ((if_len == 0u) || ((dir_len + 1u + if_len + 4u + 1u) > out_len)) {
+        return false;
+    }
+    memcpy(out, IG_RUN_MARKER_DIR, dir_len);
+    out[dir_len] = '/';
+    for (size_t k = 0u; k < if_len; k++) {
+        const char c = iface[k];
+        const bool plain = ((c >= 'a') && (c <= 'z')) || ((c >= 'A') && (c <= 'Z')) || ((c >= '0') && (c <= '9')) ||
+                           (c == '_') || (c == '-') || ((c == '.') && (k > 0u));
+        out[dir_len + 1u + k] = plain ? c : '_';
+    }
+    memcpy(out + dir_len + 1u + if_len, ".run", 5u);
+    return true;
 }
 
 /* the one vocabulary (models/core/ig_body.h); "none" when no region limits */
@@ -118,6 +156,7 @@ int main(int argc, char **argv)
     const char *drives_iface = NULL;
     const char *iface = NULL, *robot_name = NULL, *config_path = NULL, *log_path = NULL, *profile_name = "native";
     const char *run_marker = NULL;
+    static char run_marker_default[256];
     uint32_t rate_hz = 1000u, max_cycles = 0u;
     bool quiet = false;
     bool tick_sync = false;
@@ -354,21 +393,35 @@ int main(int argc, char **argv)
         }
         return fail2(err);
     }
-    if (run_marker != NULL) {
-        FILE *mk = fopen(run_marker, "r");
-        if (mk != NULL) {
-            (void)fclose(mk);
-            ig_app_note_restart(&g_app); /* the last run did not end cleanly */
-            if (!quiet) {
-                fprintf(stderr, "impactguard: %s exists: restart after an unclean end, FAULT (restart) until a reset "
-                                "at standstill\n",
-                        run_marker);
-            }
+    if ((run_marker == NULL) && default_run_marker(iface, run_marker_default, sizeof run_marker_default)) {
+        run_marker = run_marker_default;
+    }
+    FILE *mk = (run_marker != NULL) ? fopen(run_marker, "r") : NULL;
+    if (mk != NULL) {
+        (void)fclose(mk);
+        ig_app_note_restart(&g_app); /* the last run did not end cleanly */
+        if (!quiet) {
+            fprintf(stderr, "impactguard: %s exists: restart after an unclean end, FAULT (restart) until a reset "
+                            "at standstill\n",
+                    run_marker);
         }
-        mk = fopen(run_marker, "w");
-        if (mk != NULL) {
-            (void)fclose(mk);
+    }
+    mk = (run_marker != NULL) ? fopen(run_marker, "w") : NULL;
+    if ((mk == NULL) || (fprintf(mk, "%ld\n", (long)getpid()) < 0) || (fclose(mk) != 0)) {
+        char m[400];
+        snprintf(m, sizeof m,
+                 "cannot write the run marker %s (%s): without it a restart would go unnoticed; "
+                 "give --run-marker FILE on a writable tmpfs",
+                 (run_marker != NULL) ? run_marker : IG_RUN_MARKER_DIR "/IFACE.run", strerror(errno));
+        (void)ig_hal_stop_output_set(&lx_hal, true);
+        if (gateway) {
+            ig_gateway_linux_close(&g_gwl);
         }
+        ig_hal_linux_close(&g_lx, true);
+        if (log_fp != NULL) {
+            (void)fclose(log_fp);
+        }
+        return fail2(m);
     }
     const uint32_t warn = ig_hal_linux_warnings(&g_lx);
     if ((warn != 0u) && !quiet) {
@@ -467,8 +520,8 @@ int main(int argc, char **argv)
         ig_gateway_linux_close(&g_gwl);
     }
     ig_hal_linux_close(&g_lx, true);
-    if ((run_marker != NULL) && (exit_code == 0)) {
-        (void)remove(run_marker); /* a clean end: the next start is a fresh one */
+    if ((run_marker != NULL) && (exit_code == 0) && stopping && ig_app_safe_stop_complete(&g_app)) {
+        (void)remove(run_marker); /* a clean end in the safe state: the next start is a fresh one */
     }
     return exit_code;
 }

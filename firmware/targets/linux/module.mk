@@ -27,6 +27,8 @@ build/hil/ig_vcan_peer: build/host/obj/tests/hil/ig_vcan_peer.o build/host/lib/l
 # vcan suite: build/impactguard on vcan0 (inside user-mode Linux when the
 # kernel has no CAN) against can-utils and build/hil/ig_vcan_peer.
 TEST_SCRIPTS += tests/hil/test_hal_linux_vcan.sh
+# restart latch: SIGKILL -> FAULT (restart) until one reset, SIGTERM -> fresh start
+TEST_SCRIPTS += tests/hil/test_restart_latch_vcan.sh
 
 # Wake-up lateness of the Linux tick (make bench).
 HOST_PROGS += build/hil/ig_tick_bench
