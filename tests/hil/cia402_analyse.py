@@ -65,7 +65,8 @@ for ts, iface, cid, d in frames:
             state, stop = d[2] & 0x0F, (d[2] >> 4) & 1
             if state == 1 and r["state_first_run_s"] is None:
                 r["state_first_run_s"] = t
-            if r["state_first_run_s"] is not None and stop and r["stop_s"] is None:
+            # a stop after the master ended is the monitor's own shutdown, not a reaction
+            if r["state_first_run_s"] is not None and stop and r["stop_s"] is None and ts <= tl["end"]:
                 r["stop_s"] = t
                 r["fault"] = fault_names.get(d[6], str(d[6]))
         elif cid == 0x080 and len(d) == 0:

@@ -87,8 +87,9 @@ if [ "$WITH_VCAN_ENV" != uml ]; then
         # monitor starts when the master's bus is open, 1 s before its NMT
         local k=0
         while [ ! -e "$T/ready" ] && [ $k -lt 1200 ] && kill -0 $sp 2>/dev/null; do sleep 0.1; k=$((k + 1)); done
+        rm -f "$T/rt.marker" # each run a fresh start (the restart latch's own marker)
         build/impactguard --profile cia402 --can-controller vcan0 --can-drives vcan1 --robot $ROBOT --rate $RATE \
-            --config "$T/gw.conf" >"$T/mon.out" 2>&1 &
+            --config "$T/gw.conf" --run-marker "$T/rt.marker" >"$T/mon.out" 2>&1 &
         local mp=$!
         sleep 1
         touch "$T/go"
