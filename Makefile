@@ -158,7 +158,7 @@ deps:
 test: deps
 	@$(MAKE) --no-print-directory -j2 all host-tests asan-tests fuzz-bins gate-objs firmware-if-any
 	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" TEST_SCRIPTS="$(TEST_SCRIPTS)" \
-	 FUZZ_TARGETS="$(FUZZ_TARGETS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" tests/run_all.sh
+	 FUZZ_TARGETS="$(FUZZ_TARGETS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" HIL_PACES=sync tests/run_all.sh
 
 check: gate-objs
 	@FS_SRCS="$(FS_ALL)" FS_REAL_SRCS="$(FS_REAL_SRCS)" MCU_GATE_SRCS="$(MCU_GATE_SRCS)" scripts/check_gates.sh

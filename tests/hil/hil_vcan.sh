@@ -10,7 +10,7 @@
 #   host vcan  rt: the monitor on its timer (--tick timer), the plant on
 #              absolute deadlines (--pace rt);
 #   qemu       (Debian's kernel under TCG) both: bus-synchronous first, then
-#              real time at the highest rate of 1000 500 250 200 125 100 50 Hz
+#              real time at the highest rate of 1000 500 250 200 125 100 Hz
 #              that a 3 s probe keeps without an overrun of the monitor or the
 #              plant (HIL_RT_RATE forces one);
 #   UML        sync: the plant is the time master (--pace sync), the monitor
@@ -33,7 +33,9 @@ if [ "${1:-}" != "--inner" ]; then
     fi
     tp=0
     tf=0
-    for p in sync rt; do
+    # HIL_PACES: which pacings get a boot (`make hil`: both; `make test`: sync
+    # only, see docs/simulator.md "Real time in make test")
+    for p in ${HIL_PACES:-sync rt}; do
         nice_arg=""
         [ "$p" = rt ] && [ "$(id -u)" = 0 ] && nice_arg=-10
         out=$(mktemp)
@@ -352,7 +354,7 @@ sec_long() {
 # fault) keeps without a single overrun of either
 probe_rate() {
     local r n ov pov
-    for r in ${HIL_RT_RATE:-1000 500 250 200 125 100 50}; do
+    for r in ${HIL_RT_RATE:-1000 500 250 200 125 100}; do
         RATE=$r
         n=probe$r
         { echo "robot panda"; echo "rate_hz $r"; echo "duration_s 3"; echo "start 0 -0.3 0 -2.2 0 2.0 0.8";
@@ -416,8 +418,8 @@ for P in $PACES; do
     RATE=1000
     if [ "$P" = rt ]; then
         if ! probe_rate; then
-            bad "real time: no rate of ${HIL_RT_RATE:-1000 500 250 200 125 100 50} Hz kept without overruns here"
-            RATE=50
+            bad "real time: no rate of ${HIL_RT_RATE:-1000 500 250 200 125 100} Hz kept without overruns here"
+            RATE=100
         fi
         sec_faults
         sec_broken
